@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.20)
+project(wavemesh VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: tests and benchmarks are meant to run optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(WAVEMESH_WERROR "Treat compiler warnings as errors" OFF)
+option(WAVEMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WAVEMESH_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(WAVEMESH_BUILD_TOOLS "Build gltf-transcode and the benchmark (needs libdraco-dev)" ON)
+
+add_compile_options(-Wall -Wextra)
+if(WAVEMESH_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(WAVEMESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(codec)
+if(WAVEMESH_BUILD_TOOLS)
+  add_subdirectory(transcoder)
+  add_subdirectory(bench)
+endif()
+if(WAVEMESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,14 @@
+# libwavemesh: no dependency but the C++ standard library.
+add_library(wavemesh
+  src/range_coder.cpp
+  src/quantization.cpp
+  src/manifold_cut.cpp
+  src/mesh_topology.cpp
+  src/simplifier.cpp
+  src/refinement.cpp
+  src/geometry_coder.cpp
+  src/base_mesh_coder.cpp
+  src/encoder.cpp
+  src/decoder.cpp
+)
+target_include_directories(wavemesh PUBLIC include PRIVATE src)

@@ -1,0 +1,141 @@
+// libwavemesh: progressive lossless compression of triangle meshes by subdivision inversion
+// (Wavemesh; Valette, Rossignac, Prost, ICIP 2003).
+//
+// The encoder simplifies a mesh level by level by inverting an irregular 1:4 / 1:3 / 1:2
+// subdivision and writes the coarsest (base) mesh followed by one chunk per level. Any
+// prefix of whole chunks decodes to the mesh of that level; the full stream decodes to the
+// input triangles and the quantized input positions, up to a permutation of vertices and
+// triangles (orientation kept).
+//
+// The decoder is safe on untrusted input: it never reads outside the buffer it is given,
+// bounds every allocation by what the remaining bytes can encode and reports bad data with
+// a Status, never a crash. The library has no global state and throws no exceptions out of
+// its decoder; it depends on nothing but the C++ standard library.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace wavemesh {
+
+// Result of every fallible call. `code` is stable; `message` is for people.
+enum class StatusCode {
+  kOk = 0,
+  kInvalidArgument,     // the caller's mesh or options are unusable (NaN coordinate, bad index, ...)
+  kBadHeader,           // not a Wavemesh stream (magic) or an impossible header
+  kUnsupportedVersion,  // a Wavemesh stream of a version this library does not know
+  kTruncated,           // the stream ends inside a chunk the call needed
+  kCorrupt,             // the bytes contradict themselves (counts, indices, lengths)
+  kTrailingBytes,       // bytes after the last level
+};
+
+struct Status {
+  StatusCode code = StatusCode::kOk;
+  std::string message;
+
+  bool ok() const { return code == StatusCode::kOk; }
+  static Status Ok() { return {}; }
+  static Status Error(StatusCode c, std::string m) { return {c, std::move(m)}; }
+};
+
+// A triangle mesh: xyz float positions and three vertex indices per triangle. Triangles keep
+// their orientation (the order of their indices up to rotation).
+struct Mesh {
+  std::vector<float> positions;   // 3 per vertex
+  std::vector<uint32_t> indices;  // 3 per triangle
+
+  size_t vertexCount() const { return positions.size() / 3; }
+  size_t triangleCount() const { return indices.size() / 3; }
+};
+
+// Encoder settings. Every field has a safe default.
+struct EncodeOptions {
+  // Bits per coordinate of the quantization grid, 8..24. The grid is Draco's: origin at the
+  // bounding-box minimum, one step for all axes = largest extent / (2^bits - 1).
+  int position_bits = 14;
+  // Upper bound on the number of refinement levels (the pyramid may stop earlier).
+  int max_levels = 60;
+  // Called now and then with the fraction of the work done (0..1); may be empty.
+  std::function<void(double)> progress;
+};
+
+// Figures of one level of a stream, level 0 being the base mesh.
+struct LevelInfo {
+  uint32_t vertices = 0;           // vertices of the mesh at this level
+  uint32_t triangles = 0;          // triangles of the mesh at this level
+  uint64_t bytes = 0;              // bytes of this level's chunk (level 0: header + base chunk)
+  uint64_t connectivity_bits = 0;  // coded size of the connectivity symbols
+  uint64_t geometry_bits = 0;      // coded size of the position residuals
+  bool regular = false;            // an exact 1:4 subdivision, coded with one flag
+};
+
+// What a stream holds, readable from its header and level chunks without decoding them.
+struct StreamInfo {
+  uint32_t version = 0;
+  int position_bits = 0;
+  float origin[3] = {0, 0, 0};  // grid origin (dequantized x = origin + q * step)
+  float step = 0;               // grid step
+  uint32_t vertices = 0;        // vertices of the fully decoded mesh
+  uint32_t triangles = 0;       // triangles of the fully decoded mesh
+  uint64_t bytes = 0;           // whole stream
+  std::vector<LevelInfo> levels;
+};
+
+// A decoded mesh ready to render, plus its exact integer grid coordinates.
+struct DecodedMesh {
+  Mesh mesh;                           // dequantized positions, triangle indices
+  std::vector<uint32_t> grid_positions;  // 3 per vertex: the integer grid coordinates
+  int level = 0;                       // the level this mesh is (0 = base)
+  int level_count = 0;                 // levels in the stream, base included
+};
+
+// Encodes `mesh` into `out` (replaced). Any triangle list is accepted: several components,
+// boundaries, any genus, non-manifold edges and vertices, degenerate and duplicate triangles.
+// Vertices that no triangle references are dropped. Fails on non-finite coordinates, on an
+// index out of range, on an empty triangle list and on options out of range.
+// `info`, when given, receives the figures of the stream written.
+Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_t>* out,
+              StreamInfo* info = nullptr);
+
+// Reads the header and the chunk table of a stream. A truncated stream gives the levels
+// whose chunks are complete; only a stream too short for its header is an error.
+Status readInfo(const uint8_t* data, size_t size, StreamInfo* info);
+
+// Decodes `data` up to level `level` (0 = base mesh; negative or beyond the last level: the
+// full mesh). A stream truncated inside a level decodes to its last complete level, unless
+// no level at all is complete (kTruncated). Only the full mesh is the lossless one: the
+// vertex merges and side triangles that restore non-manifold and degenerate parts apply to
+// the last level.
+Status decode(const uint8_t* data, size_t size, DecodedMesh* out, int level = -1);
+
+// Incremental decoding: feed bytes as they arrive; every level is decoded as soon as its
+// chunk is complete.
+class StreamDecoder {
+ public:
+  StreamDecoder();
+  ~StreamDecoder();
+  StreamDecoder(const StreamDecoder&) = delete;
+  StreamDecoder& operator=(const StreamDecoder&) = delete;
+
+  // Appends bytes and decodes the levels they complete. After an error every later call
+  // returns the same error.
+  Status feed(const uint8_t* data, size_t size);
+  // Levels decoded so far (0 before the base mesh is complete).
+  int levelsDecoded() const;
+  // Levels in the stream (base included), known once the header is read; 0 before.
+  int levelCount() const;
+  // True once every level has been decoded.
+  bool complete() const;
+  // The mesh of the finest level decoded so far. Fails before the base mesh is decoded.
+  Status currentMesh(DecodedMesh* out) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace wavemesh
