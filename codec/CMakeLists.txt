@@ -5,9 +5,10 @@ add_library(wavemesh
   src/manifold_cut.cpp
   src/mesh_topology.cpp
   src/simplifier.cpp
-  src/refinement.cpp
   src/geometry_coder.cpp
   src/base_mesh_coder.cpp
+  src/side_data.cpp
+  src/stream_header.cpp
   src/encoder.cpp
   src/decoder.cpp
 )

@@ -134,6 +134,7 @@ class StreamDecoder {
   Status currentMesh(DecodedMesh* out) const;
 
  private:
+  friend Status decode(const uint8_t* data, size_t size, DecodedMesh* out, int level);
   struct State;
   std::unique_ptr<State> state_;
 };

@@ -1,0 +1,207 @@
+// The decoder: header, base mesh, then one refinement per level chunk, each decoded as soon
+// as its bytes are complete. Every count and index is checked; errors latch.
+#include <algorithm>
+#include <string>
+
+#include "base_mesh_coder.h"
+#include "entropy.h"
+#include "geometry_coder.h"
+#include "mesh_topology.h"
+#include "refinement.h"
+#include "side_data.h"
+#include "stream_format.h"
+#include "stream_header.h"
+#include "wavemesh/wavemesh.h"
+
+namespace wavemesh {
+namespace {
+
+// Reads each refinement symbol from the stream (see refinement.h).
+struct DecoderSymbols {
+  RangeDecoder& rc;
+  int regular(BitModel& m) { return rc.decode(m); }
+  int split(BitModel& m, uint32_t, uint32_t) { return rc.decode(m); }
+  void newVertex(uint32_t, int32_t) {}
+  int diagonal(BitModel& m, uint32_t, uint32_t, uint32_t, uint32_t) { return rc.decode(m); }
+  int flip(BitModel& m, const uint32_t*, int) { return rc.decode(m); }
+  int side(BitModel& m, const uint32_t*) { return rc.decode(m); }
+};
+
+Status corrupt(int level, const std::string& what) {
+  return Status::Error(StatusCode::kCorrupt, "corrupt stream at level " + std::to_string(level) + ": " + what);
+}
+
+}  // namespace
+
+struct StreamDecoder::State {
+  std::vector<uint8_t> buffer;
+  Status error;
+  bool haveHeader = false;
+  StreamHeader header;
+  size_t nextChunk = 0;  // offset of the next chunk to decode
+  int levelsDecoded = 0;
+  int maxLevels = -1;    // stop after this many levels (decode() of a coarse level); -1: all
+  std::vector<uint32_t> triangles;
+  std::vector<int32_t> positions;
+  SideData side;
+  RefinementModels refinementModels;
+  GeometryModels geometryModels;
+
+  int levelCount() const { return haveHeader ? static_cast<int>(header.levels.size()) : 0; }
+  bool wantsMore() const {
+    return !haveHeader || (levelsDecoded < levelCount() && (maxLevels < 0 || levelsDecoded < maxLevels));
+  }
+
+  Status advance() {
+    if (!error.ok()) return error;
+    if (!haveHeader) {
+      size_t headerBytes = 0;
+      Status s = parseHeader(buffer.data(), buffer.size(), &header, &headerBytes);
+      if (s.code == StatusCode::kTruncated) return Status::Ok();  // wait for more bytes
+      if (!s.ok()) return error = s;
+      haveHeader = true;
+      nextChunk = headerBytes;
+    }
+    while (wantsMore()) {
+      const uint64_t bytes = header.levels[levelsDecoded].chunkBytes;
+      if (buffer.size() - nextChunk < bytes) break;
+      Status s = decodeChunk(levelsDecoded, buffer.data() + nextChunk, static_cast<size_t>(bytes));
+      if (!s.ok()) return error = s;
+      nextChunk += static_cast<size_t>(bytes);
+      ++levelsDecoded;
+    }
+    return Status::Ok();
+  }
+
+  Status decodeChunk(int k, const uint8_t* data, size_t size) {
+    std::vector<SubStream> parts;
+    if (!splitChunk(data, size, &parts)) return corrupt(k, "bad sub-stream framing");
+    const LevelEntry& entry = header.levels[k];
+    const int bits = header.grid.bits;
+    if (k == 0) {
+      const SubStream* conn = findSubStream(parts, kBaseConnectivity);
+      const SubStream* geom = findSubStream(parts, kBaseGeometry);
+      const SubStream* sideData = findSubStream(parts, kSideData);
+      if (!conn || !geom || !sideData) return corrupt(0, "missing base mesh sub-stream");
+      if (!decodeBaseConnectivity(conn->data, conn->size, entry.vertices, entry.triangles, &triangles))
+        return corrupt(0, "bad base mesh triangles");
+      if (!decodeBaseGeometry(geom->data, geom->size, entry.vertices, bits, &positions))
+        return corrupt(0, "bad base mesh positions");
+      const LevelEntry& last = header.levels.back();
+      if (!decodeSideData(sideData->data, sideData->size, last.vertices, bits, &side))
+        return corrupt(0, "bad side data");
+      const uint64_t outVertices = uint64_t{last.vertices} - side.mergeCopy.size() + side.extraPositions.size() / 3;
+      const uint64_t outTriangles = uint64_t{last.triangles} + side.sideTriangles.size() / 3;
+      if (outVertices != header.fullVertices || outTriangles != header.fullTriangles)
+        return corrupt(0, "side data does not match the header's counts");
+      return Status::Ok();
+    }
+    const SubStream* conn = findSubStream(parts, kRefinement);
+    const SubStream* geom = findSubStream(parts, kResiduals);
+    if (!conn || !geom) return corrupt(k, "missing refinement sub-stream");
+    const uint32_t coarseVertices = static_cast<uint32_t>(positions.size() / 3);
+    Topology topo;
+    if (!topo.build(triangles, coarseVertices)) return corrupt(k, "coarse mesh is not manifold");
+    RefinedLevel refined;
+    {
+      RangeDecoder rc(conn->data, conn->size);
+      DecoderSymbols symbols{rc};
+      if (!refine(triangles, topo, coarseVertices, refinementModels, symbols, &refined))
+        return corrupt(k, "refinement exceeds the decoder limits");
+    }
+    if (coarseVertices + refined.splitEdge.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
+      return corrupt(k, "refinement does not match the level's counts");
+    {
+      RangeDecoder rc(geom->data, geom->size);
+      if (!decodeLevelGeometry(rc, geometryModels, triangles, topo, refined.splitEdge, &positions, bits))
+        return corrupt(k, "position outside the grid");
+    }
+    triangles = std::move(refined.triangles);
+    return Status::Ok();
+  }
+
+  Status mesh(DecodedMesh* out) const {
+    if (levelsDecoded == 0) return Status::Error(StatusCode::kTruncated, "no level of the stream is complete yet");
+    std::vector<int32_t> pos = positions;
+    std::vector<uint32_t> tris = triangles;
+    if (levelsDecoded == levelCount()) applySideData(side, &pos, &tris);
+    out->level = levelsDecoded - 1;
+    out->level_count = levelCount();
+    out->mesh.indices = std::move(tris);
+    out->mesh.positions.resize(pos.size());
+    out->grid_positions.resize(pos.size());
+    for (size_t i = 0; i < pos.size(); ++i) {
+      out->grid_positions[i] = static_cast<uint32_t>(pos[i]);
+      out->mesh.positions[i] = dequantize(header.grid, static_cast<int>(i % 3), static_cast<uint32_t>(pos[i]));
+    }
+    return Status::Ok();
+  }
+};
+
+StreamDecoder::StreamDecoder() : state_(new State) {}
+StreamDecoder::~StreamDecoder() = default;
+
+Status StreamDecoder::feed(const uint8_t* data, size_t size) {
+  if (!state_->error.ok()) return state_->error;
+  state_->buffer.insert(state_->buffer.end(), data, data + size);
+  return state_->advance();
+}
+int StreamDecoder::levelsDecoded() const { return state_->levelsDecoded; }
+int StreamDecoder::levelCount() const { return state_->levelCount(); }
+bool StreamDecoder::complete() const { return state_->haveHeader && state_->levelsDecoded == state_->levelCount(); }
+Status StreamDecoder::currentMesh(DecodedMesh* out) const { return state_->mesh(out); }
+
+Status decode(const uint8_t* data, size_t size, DecodedMesh* out, int level) {
+  StreamDecoder::State state;
+  state.maxLevels = level < 0 ? -1 : level + 1;
+  state.buffer.assign(data, data + size);
+  Status s = state.advance();
+  if (!s.ok()) return s;
+  if (!state.haveHeader) return Status::Error(StatusCode::kTruncated, "stream ends inside its header");
+  if (state.levelsDecoded == 0) return Status::Error(StatusCode::kTruncated, "stream ends inside its base mesh");
+  if (state.levelsDecoded == state.levelCount() && state.nextChunk != size)
+    return Status::Error(StatusCode::kTrailingBytes,
+                         std::to_string(size - state.nextChunk) + " bytes after the end of the stream");
+  return state.mesh(out);
+}
+
+Status readInfo(const uint8_t* data, size_t size, StreamInfo* info) {
+  StreamHeader header;
+  size_t offset = 0;
+  Status s = parseHeader(data, size, &header, &offset);
+  if (!s.ok()) return s;
+  *info = StreamInfo();
+  info->version = kVersion;
+  info->position_bits = header.grid.bits;
+  for (int a = 0; a < 3; ++a) info->origin[a] = header.grid.origin[a];
+  info->step = header.grid.step;
+  info->vertices = header.fullVertices;
+  info->triangles = header.fullTriangles;
+  info->bytes = offset;
+  for (const LevelEntry& l : header.levels) info->bytes += l.chunkBytes;
+  BitModel regularModel;  // the regular flag is each refinement's first symbol, with its own model
+  for (size_t k = 0; k < header.levels.size(); ++k) {
+    const LevelEntry& l = header.levels[k];
+    if (size - offset < l.chunkBytes) break;
+    std::vector<SubStream> parts;
+    if (!splitChunk(data + offset, static_cast<size_t>(l.chunkBytes), &parts))
+      return corrupt(static_cast<int>(k), "bad sub-stream framing");
+    LevelInfo li;
+    li.vertices = l.vertices;
+    li.triangles = l.triangles;
+    li.bytes = l.chunkBytes + (k == 0 ? offset : 0);
+    for (const SubStream& p : parts) {
+      if (p.kind == kBaseConnectivity || p.kind == kSideData || p.kind == kRefinement) li.connectivity_bits += 8 * p.size;
+      if (p.kind == kBaseGeometry || p.kind == kResiduals) li.geometry_bits += 8 * p.size;
+      if (p.kind == kRefinement) {
+        RangeDecoder rc(p.data, p.size);
+        li.regular = rc.decode(regularModel) != 0;
+      }
+    }
+    info->levels.push_back(li);
+    offset += static_cast<size_t>(l.chunkBytes);
+  }
+  return Status::Ok();
+}
+
+}  // namespace wavemesh

@@ -1,0 +1,313 @@
+// The encoder: quantize, cut into a manifold, build the pyramid by subdivision inversion
+// (fine to coarse), then write it coarse to fine by running the decoder's refinement with
+// symbols answered from the pyramid, checking every level against the mesh it must give.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <unordered_map>
+
+#include "base_mesh_coder.h"
+#include "entropy.h"
+#include "geometry_coder.h"
+#include "manifold_cut.h"
+#include "mesh_topology.h"
+#include "quantization.h"
+#include "refinement.h"
+#include "side_data.h"
+#include "simplifier.h"
+#include "stream_format.h"
+#include "stream_header.h"
+#include "wavemesh/wavemesh.h"
+
+namespace wavemesh {
+namespace {
+
+inline uint64_t pairKey(uint32_t a, uint32_t b) {
+  return a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
+}
+
+// One simplification step, in manifold vertex ids: `fine` is refined from the next coarser
+// level by splitting the edges listed in `childOf`.
+struct PyramidLevel {
+  std::vector<uint32_t> fine;
+  std::unordered_map<uint64_t, uint32_t> childOf;  // coarse edge (parent pair) -> child
+};
+
+// A level worth coding removes enough vertices to pay for its symbols and framing.
+bool worthALevel(size_t removed, size_t vertices) { return removed >= 4 && removed * 50 >= vertices; }
+
+// Renumbers the vertices of `tris` compactly (first appearance order). Returns the new ids'
+// original ids; `tris` is rewritten in place.
+std::vector<uint32_t> compact(std::vector<uint32_t>* tris, std::vector<int32_t>* scratch) {
+  std::vector<uint32_t> ids;
+  for (uint32_t& v : *tris) {
+    int32_t& slot = (*scratch)[v];
+    if (slot < 0) {
+      slot = static_cast<int32_t>(ids.size());
+      ids.push_back(v);
+    }
+    v = static_cast<uint32_t>(slot);
+  }
+  for (uint32_t v : ids) (*scratch)[v] = -1;
+  return ids;
+}
+
+// Answers the refinement's questions from the pyramid and writes them (see refinement.h).
+struct EncoderSymbols {
+  RangeEncoder& rc;
+  const std::vector<uint32_t>& coarse;      // decoder numbering
+  std::vector<uint32_t>& decToGlobal;       // grows with the new vertices
+  const PyramidLevel& level;
+  const Topology& fineTopo;                 // of level.fine, in fine-local ids
+  const std::vector<int32_t>& globalToFine;
+  bool isRegular;
+
+  uint32_t fineId(uint32_t dec) const { return static_cast<uint32_t>(globalToFine[decToGlobal[dec]]); }
+  int regular(BitModel& m) {
+    rc.encode(m, isRegular);
+    return isRegular;
+  }
+  int split(BitModel& m, uint32_t a, uint32_t b) {
+    const int bit = level.childOf.count(pairKey(decToGlobal[a], decToGlobal[b])) != 0;
+    rc.encode(m, bit);
+    return bit;
+  }
+  void newVertex(uint32_t, int32_t h) {
+    decToGlobal.push_back(level.childOf.at(pairKey(decToGlobal[coarse[h]], decToGlobal[coarse[nextHalfEdge(h)]])));
+  }
+  bool fineEdge(uint32_t decA, uint32_t decB) const {
+    const uint32_t a = fineId(decA), b = fineId(decB);
+    return fineTopo.find(a, b) >= 0 || fineTopo.find(b, a) >= 0;
+  }
+  // Asks for the face itself: the edge v2-m13 may exist elsewhere (made by a flip nearby).
+  int diagonal(BitModel& m, uint32_t v1, uint32_t v2, uint32_t m13, uint32_t) {
+    const int32_t h = fineTopo.find(fineId(v1), fineId(v2));
+    const int bit = h >= 0 && (*fineTopo.triangles)[prevHalfEdge(h)] == fineId(m13) ? 0 : 1;
+    rc.encode(m, bit);
+    return bit;
+  }
+  // An unsplit coarse edge stays a fine edge unless the refinement flips it.
+  int flip(BitModel& m, const uint32_t* edges, int count) {
+    int bit = 0;
+    for (int k = 0; k < count; ++k) bit |= !fineEdge(edges[2 * k], edges[2 * k + 1]);
+    rc.encode(m, bit);
+    return bit;
+  }
+  int side(BitModel& m, const uint32_t* edges) {
+    const int bit = !fineEdge(edges[0], edges[1]);
+    rc.encode(m, bit);
+    return bit;
+  }
+};
+
+uint32_t edgeCount(const Topology& topo) {
+  uint32_t e = 0;
+  for (size_t h = 0; h < topo.twin.size(); ++h) e += topo.twin[h] < 0 || topo.twin[h] > static_cast<int32_t>(h);
+  return e;
+}
+
+// True if `refined` (decoder ids) is exactly the fine mesh of the level, face for face.
+bool sameMesh(const std::vector<uint32_t>& refined, const std::vector<uint32_t>& decToGlobal,
+              const std::vector<int32_t>& globalToFine, const std::vector<uint32_t>& fine, const Topology& fineTopo) {
+  if (refined.size() != fine.size()) return false;
+  std::vector<uint8_t> hit(fine.size() / 3, 0);
+  for (size_t f = 0; f < refined.size(); f += 3) {
+    uint32_t l[3];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t id = globalToFine[decToGlobal[refined[f + k]]];
+      if (id < 0) return false;
+      l[k] = static_cast<uint32_t>(id);
+    }
+    const int32_t h = fineTopo.find(l[0], l[1]);
+    if (h < 0 || fine[prevHalfEdge(h)] != l[2] || hit[h / 3]) return false;
+    hit[h / 3] = 1;
+  }
+  return true;
+}
+
+struct WrittenLevels {
+  std::vector<std::vector<uint8_t>> chunks;  // chunks 1.. of the stream
+  std::vector<LevelEntry> entries;           // levels 0.. (chunk 0 bytes filled in later)
+  std::vector<uint32_t> baseTriangles;       // decoder numbering
+  std::vector<uint32_t> decToGlobal;
+  int failedLevel = -1;                      // pyramid index whose check failed, or -1
+};
+
+// Writes the pyramid coarse to fine. levels[0] is the finest step; `base` the coarsest mesh.
+void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint32_t>& base,
+                 const std::vector<int32_t>& globalPositions, uint32_t globalCount, int bits,
+                 const std::function<void(double)>& progress, WrittenLevels* w) {
+  w->decToGlobal.clear();
+  std::vector<uint32_t> current = base;
+  std::vector<int32_t> scratch(globalCount, -1);
+  w->decToGlobal = compact(&current, &scratch);
+  w->baseTriangles = current;
+  w->entries.push_back({0, static_cast<uint32_t>(w->decToGlobal.size()), static_cast<uint32_t>(current.size() / 3)});
+
+  std::vector<int32_t> pos;
+  for (uint32_t g : w->decToGlobal) pos.insert(pos.end(), &globalPositions[3 * g], &globalPositions[3 * g] + 3);
+  RefinementModels refinementModels;
+  GeometryModels geometryModels;
+  std::vector<int32_t> globalToFine(globalCount, -1);
+  for (int i = static_cast<int>(levels.size()) - 1; i >= 0; --i) {
+    const PyramidLevel& level = levels[i];
+    const uint32_t coarseVertices = static_cast<uint32_t>(w->decToGlobal.size());
+    Topology topo, fineTopo;
+    std::vector<uint32_t> fineLocal = level.fine;
+    const std::vector<uint32_t> fineIds = compact(&fineLocal, &scratch);
+    for (uint32_t k = 0; k < fineIds.size(); ++k) globalToFine[fineIds[k]] = static_cast<int32_t>(k);
+    bool ok = topo.build(current, coarseVertices) && fineTopo.build(fineLocal, static_cast<uint32_t>(fineIds.size()));
+
+    std::vector<uint8_t> conn, geom;
+    RefinedLevel refined;
+    if (ok) {
+      RangeEncoder rc(&conn);
+      EncoderSymbols symbols{rc, current, w->decToGlobal, level, fineTopo, globalToFine,
+                             level.childOf.size() == edgeCount(topo)};
+      ok = refine(current, topo, coarseVertices, refinementModels, symbols, &refined);
+      ok = ok && sameMesh(refined.triangles, w->decToGlobal, globalToFine, fineLocal, fineTopo);
+      rc.finish();
+    }
+    for (uint32_t g : fineIds) globalToFine[g] = -1;
+    if (!ok) {
+      w->failedLevel = i;
+      return;
+    }
+    std::vector<int32_t> actual;
+    for (size_t k = coarseVertices; k < w->decToGlobal.size(); ++k)
+      actual.insert(actual.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
+    {
+      RangeEncoder rc(&geom);
+      encodeLevelGeometry(rc, geometryModels, current, topo, refined.splitEdge, pos, actual, bits);
+      rc.finish();
+    }
+    pos.insert(pos.end(), actual.begin(), actual.end());
+    std::vector<uint8_t> chunk;
+    appendSubStream(kRefinement, conn, &chunk);
+    appendSubStream(kResiduals, geom, &chunk);
+    w->entries.push_back({chunk.size(), static_cast<uint32_t>(w->decToGlobal.size()),
+                          static_cast<uint32_t>(refined.triangles.size() / 3)});
+    w->chunks.push_back(std::move(chunk));
+    current = std::move(refined.triangles);
+    if (progress) progress(0.5 + 0.5 * (levels.size() - i) / levels.size());
+  }
+}
+
+}  // namespace
+
+Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_t>* out, StreamInfo* info) {
+  if (options.position_bits < 8 || options.position_bits > 24)
+    return Status::Error(StatusCode::kInvalidArgument,
+                         "position bits must be between 8 and 24, not " + std::to_string(options.position_bits));
+  if (mesh.positions.size() % 3 != 0)
+    return Status::Error(StatusCode::kInvalidArgument, "positions must hold 3 floats per vertex");
+  if (mesh.indices.size() % 3 != 0)
+    return Status::Error(StatusCode::kInvalidArgument, "the index count must be a multiple of 3");
+  if (mesh.indices.empty()) return Status::Error(StatusCode::kInvalidArgument, "the mesh has no triangles");
+  const size_t vertexCount = mesh.vertexCount();
+  if (vertexCount > kMaxVertices || mesh.triangleCount() > kMaxTriangles)
+    return Status::Error(StatusCode::kInvalidArgument, "the mesh is larger than the codec's limits");
+  std::vector<uint8_t> used(vertexCount, 0);
+  for (size_t i = 0; i < mesh.indices.size(); ++i) {
+    if (mesh.indices[i] >= vertexCount)
+      return Status::Error(StatusCode::kInvalidArgument, "triangle " + std::to_string(i / 3) + " uses vertex " +
+                                                             std::to_string(mesh.indices[i]) + " but there are only " +
+                                                             std::to_string(vertexCount) + " vertices");
+    used[mesh.indices[i]] = 1;
+  }
+  Grid grid;
+  std::vector<uint32_t> q;
+  Status s = quantizePositions(mesh.positions, used, options.position_bits, &grid, &q);
+  if (!s.ok()) return s;
+
+  const ManifoldCut cut = cutToManifold(mesh.indices.data(), mesh.triangleCount(), static_cast<uint32_t>(vertexCount));
+  std::vector<int32_t> globalPositions(size_t{cut.vertexCount} * 3);
+  for (uint32_t v = 0; v < cut.vertexCount; ++v)
+    for (int ax = 0; ax < 3; ++ax) globalPositions[3 * v + ax] = static_cast<int32_t>(q[3 * cut.original[v] + ax]);
+
+  // Pyramid, fine to coarse.
+  std::vector<PyramidLevel> levels;
+  std::vector<uint32_t> current = cut.triangles;
+  std::vector<int32_t> scratch(cut.vertexCount, -1);
+  const int maxLevels = std::clamp(options.max_levels, 0, static_cast<int>(kMaxLevels) - 1);
+  while (static_cast<int>(levels.size()) < maxLevels && !current.empty()) {
+    std::vector<uint32_t> local = current;
+    const std::vector<uint32_t> ids = compact(&local, &scratch);
+    Topology topo;
+    if (!topo.build(local, static_cast<uint32_t>(ids.size()))) break;
+    SimplifiedLevel simplified;
+    simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()), &simplified);
+    if (std::getenv("WAVEMESH_DEBUG"))
+      std::fprintf(stderr, "level: %zu vertices, %zu faces -> %zu removed\n", ids.size(), local.size() / 3, simplified.children.size());
+    if (!worthALevel(simplified.children.size(), ids.size())) break;
+    PyramidLevel level;
+    level.fine = std::move(current);
+    level.childOf.reserve(simplified.children.size());
+    for (size_t k = 0; k < simplified.children.size(); ++k)
+      level.childOf[pairKey(ids[simplified.parentA[k]], ids[simplified.parentB[k]])] = ids[simplified.children[k]];
+    current.clear();
+    for (uint32_t v : simplified.coarse) current.push_back(ids[v]);
+    levels.push_back(std::move(level));
+    if (options.progress) options.progress(0.5 * (1.0 - static_cast<double>(current.size()) / cut.triangles.size()));
+  }
+
+  // Coarse to fine; a level whose refinement does not reproduce its mesh ends the pyramid.
+  WrittenLevels written;
+  for (;;) {
+    written = WrittenLevels();
+    writeLevels(levels, current, globalPositions, cut.vertexCount, options.position_bits, options.progress, &written);
+    if (written.failedLevel < 0) break;
+    if (std::getenv("WAVEMESH_DEBUG")) std::fprintf(stderr, "refinement check failed at pyramid step %d\n", written.failedLevel);
+    current = std::move(levels[written.failedLevel].fine);
+    levels.resize(written.failedLevel);
+  }
+
+  // Side data, in the numbering of the full decoded level.
+  SideData side;
+  const uint32_t decoded = static_cast<uint32_t>(written.decToGlobal.size());
+  std::vector<int64_t> firstCopy(vertexCount, -1);  // input vertex -> its first decoded vertex
+  std::vector<uint32_t> outputId(vertexCount, 0);
+  uint32_t nextOutput = 0;
+  for (uint32_t d = 0; d < decoded; ++d) {
+    const uint32_t o = cut.original[written.decToGlobal[d]];
+    if (firstCopy[o] < 0) {
+      firstCopy[o] = d;
+      outputId[o] = nextOutput++;
+    } else {
+      side.mergeCopy.push_back(d);
+      side.mergeTarget.push_back(static_cast<uint32_t>(firstCopy[o]));
+    }
+  }
+  for (uint32_t o : cut.extraVertices) {
+    outputId[o] = nextOutput++;
+    for (int ax = 0; ax < 3; ++ax) side.extraPositions.push_back(static_cast<int32_t>(q[3 * o + ax]));
+  }
+  for (uint32_t o : cut.sideTriangles) side.sideTriangles.push_back(outputId[o]);
+
+  std::vector<int32_t> basePositions;
+  for (uint32_t k = 0; k < written.entries[0].vertices; ++k)
+    basePositions.insert(basePositions.end(), &globalPositions[3 * written.decToGlobal[k]],
+                         &globalPositions[3 * written.decToGlobal[k]] + 3);
+  std::vector<uint8_t> chunk0;
+  appendSubStream(kBaseConnectivity, encodeBaseConnectivity(written.baseTriangles), &chunk0);
+  appendSubStream(kBaseGeometry, encodeBaseGeometry(basePositions), &chunk0);
+  appendSubStream(kSideData, encodeSideData(side, options.position_bits), &chunk0);
+
+  StreamHeader header;
+  header.grid = grid;
+  header.fullVertices = nextOutput;
+  header.fullTriangles = static_cast<uint32_t>(mesh.triangleCount());
+  header.levels = written.entries;
+  header.levels[0].chunkBytes = chunk0.size();
+
+  out->clear();
+  writeHeader(header, out);
+  out->insert(out->end(), chunk0.begin(), chunk0.end());
+  for (const auto& c : written.chunks) out->insert(out->end(), c.begin(), c.end());
+  if (options.progress) options.progress(1.0);
+  if (info) return readInfo(out->data(), out->size(), info);
+  return Status::Ok();
+}
+
+}  // namespace wavemesh

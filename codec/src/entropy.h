@@ -1,0 +1,156 @@
+// Adaptive binary range coding: the entropy coder of every Wavemesh sub-stream.
+//
+// A carry-propagating binary range coder (32-bit range, 16-bit probabilities) with adaptive
+// bit models, plus an adaptive Elias-gamma style binarisation for unsigned and signed
+// integers. Encoder and decoder are written side by side and must stay exact mirrors.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace wavemesh {
+
+// Probability that the next bit is 0, in 1/65536, adapting faster while young.
+struct BitModel {
+  uint16_t p0 = 32768;
+  uint16_t seen = 0;
+
+  void update(int bit) {
+    // Start with a fast rate (1/16) and slow down to 1/128 as evidence accumulates.
+    const int shift = seen < 24 ? 4 : seen < 96 ? 5 : seen < 400 ? 6 : 7;
+    if (seen < 65535) ++seen;
+    if (bit) {
+      p0 -= p0 >> shift;
+      if (p0 < kMin) p0 = kMin;
+    } else {
+      p0 += (65536 - p0) >> shift;
+      if (p0 > kMax) p0 = kMax;
+    }
+  }
+  static constexpr uint16_t kMin = 48;
+  static constexpr uint16_t kMax = 65536 - 48;
+};
+
+class RangeEncoder {
+ public:
+  explicit RangeEncoder(std::vector<uint8_t>* out) : out_(out) {}
+
+  void encode(BitModel& m, int bit) {
+    const uint32_t bound = (range_ >> 16) * m.p0;
+    if (bit) {
+      low_ += bound;
+      range_ -= bound;
+    } else {
+      range_ = bound;
+    }
+    m.update(bit);
+    normalize();
+  }
+  // A bit with probability 1/2, no model.
+  void encodeRaw(int bit) {
+    range_ >>= 1;
+    if (bit) low_ += range_;
+    normalize();
+  }
+  void encodeRawBits(uint32_t value, int count) {
+    for (int i = count - 1; i >= 0; --i) encodeRaw((value >> i) & 1);
+  }
+  // Writes the final bytes; the encoder must not be used afterwards.
+  void finish();
+
+ private:
+  void normalize() {
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      shiftLow();
+    }
+  }
+  void shiftLow();
+
+  std::vector<uint8_t>* out_;
+  uint64_t low_ = 0;
+  uint32_t range_ = 0xFFFFFFFFu;
+  uint8_t cache_ = 0;
+  uint64_t pending_ = 0;  // bytes waiting for a possible carry: cache_ then 0xFF bytes
+  bool first_ = true;     // the very first byte of the coder is always 0 and is not written
+};
+
+class RangeDecoder {
+ public:
+  // Decodes the sub-stream data[0, size). Bytes past its end read as zeros (the encoder
+  // trims trailing zeros), so a corrupt stream never makes the decoder leave the buffer;
+  // corruption is caught by the structural checks of the callers.
+  RangeDecoder(const uint8_t* data, size_t size);
+
+  int decode(BitModel& m) {
+    const uint32_t bound = (range_ >> 16) * m.p0;
+    int bit;
+    if (code_ < bound) {
+      range_ = bound;
+      bit = 0;
+    } else {
+      code_ -= bound;
+      range_ -= bound;
+      bit = 1;
+    }
+    m.update(bit);
+    normalize();
+    return bit;
+  }
+  int decodeRaw() {
+    range_ >>= 1;
+    int bit = 0;
+    if (code_ >= range_) {
+      code_ -= range_;
+      bit = 1;
+    }
+    normalize();
+    return bit;
+  }
+  uint32_t decodeRawBits(int count) {
+    uint32_t v = 0;
+    for (int i = 0; i < count; ++i) v = (v << 1) | static_cast<uint32_t>(decodeRaw());
+    return v;
+  }
+
+ private:
+  uint8_t nextByte() { return pos_ < size_ ? data_[pos_++] : 0; }
+  void normalize() {
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | nextByte();
+    }
+  }
+
+  const uint8_t* data_;
+  size_t size_;
+  size_t pos_ = 0;
+  uint32_t code_ = 0;
+  uint32_t range_ = 0xFFFFFFFFu;
+};
+
+// Adaptive binarisation of unsigned integers: the bit length n of (value + 1) in unary
+// (one model per position), then the n - 1 bits below the leading one, the first two of
+// them modelled (per length), the rest raw. Values up to 2^32 - 2.
+struct UIntModel {
+  static constexpr int kMaxLength = 33;
+  BitModel length[kMaxLength];
+  BitModel high[kMaxLength][3];  // [length][first bit / second bit given first]
+
+  void encode(RangeEncoder& rc, uint32_t value);
+  // Returns false when the coded length exceeds the possible maximum (corrupt data).
+  bool decode(RangeDecoder& rc, uint32_t* value);
+};
+
+// Signed integers: a zero flag, a sign, then |value| - 1 through a UIntModel.
+struct SIntModel {
+  BitModel zero;
+  BitModel sign;
+  UIntModel magnitude;
+
+  void encode(RangeEncoder& rc, int32_t value);
+  bool decode(RangeDecoder& rc, int32_t* value);
+};
+
+}  // namespace wavemesh

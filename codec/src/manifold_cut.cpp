@@ -1,0 +1,141 @@
+#include "manifold_cut.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace wavemesh {
+namespace {
+
+struct UnionFind {
+  std::vector<uint32_t> parent;
+  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  }
+  void unite(uint32_t a, uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+inline uint32_t nextCorner(uint32_t c) { return c % 3 == 2 ? c - 2 : c + 1; }
+inline uint32_t prevCorner(uint32_t c) { return c % 3 == 0 ? c + 2 : c - 1; }
+
+}  // namespace
+
+ManifoldCut cutToManifold(const uint32_t* indices, size_t triangleCount, uint32_t vertexCount) {
+  ManifoldCut cut;
+  // 1. Triangles with a repeated vertex go to the side; the rest form the surface.
+  std::vector<uint32_t> tris;
+  tris.reserve(triangleCount * 3);
+  std::vector<uint8_t> onSurface(vertexCount, 0), onSide(vertexCount, 0);
+  for (size_t t = 0; t < triangleCount; ++t) {
+    const uint32_t a = indices[3 * t], b = indices[3 * t + 1], c = indices[3 * t + 2];
+    if (a == b || b == c || c == a) {
+      cut.sideTriangles.insert(cut.sideTriangles.end(), {a, b, c});
+      onSide[a] = onSide[b] = onSide[c] = 1;
+    } else {
+      tris.insert(tris.end(), {a, b, c});
+      onSurface[a] = onSurface[b] = onSurface[c] = 1;
+    }
+  }
+  for (uint32_t v = 0; v < vertexCount; ++v)
+    if (onSide[v] && !onSurface[v]) cut.extraVertices.push_back(v);
+
+  // 2. Group half-edges by undirected edge (counting sort on the smaller endpoint, then sort
+  //    each small bucket by the larger one).
+  const uint32_t halfEdges = static_cast<uint32_t>(tris.size());
+  auto lo = [&](uint32_t h) { return std::min(tris[h], tris[nextCorner(h)]); };
+  auto hi = [&](uint32_t h) { return std::max(tris[h], tris[nextCorner(h)]); };
+  std::vector<uint32_t> start(vertexCount + 1, 0);
+  for (uint32_t h = 0; h < halfEdges; ++h) ++start[lo(h) + 1];
+  for (uint32_t v = 0; v < vertexCount; ++v) start[v + 1] += start[v];
+  std::vector<uint32_t> order(halfEdges);
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (uint32_t h = 0; h < halfEdges; ++h) order[fill[lo(h)]++] = h;
+  }
+  for (uint32_t v = 0; v < vertexCount; ++v)
+    std::sort(order.begin() + start[v], order.begin() + start[v + 1],
+              [&](uint32_t x, uint32_t y) { return hi(x) != hi(y) ? hi(x) < hi(y) : x < y; });
+
+  // 3. Pair opposite half-edges of each edge, first come first served; whatever is left over
+  //    (non-manifold edges, same-direction neighbours) becomes boundary. `group[h]` is the
+  //    first slot of h's edge in `order`, so that an edge can be unpaired as a whole.
+  std::vector<int32_t> mate(halfEdges, -1);
+  std::vector<uint32_t> group(halfEdges);
+  for (uint32_t i = 0; i < halfEdges;) {
+    uint32_t j = i;
+    while (j < halfEdges && lo(order[j]) == lo(order[i]) && hi(order[j]) == hi(order[i])) ++j;
+    for (uint32_t k = i; k < j; ++k) group[order[k]] = i;
+    for (uint32_t k = i; k < j; ++k) {
+      const uint32_t h = order[k];
+      if (mate[h] >= 0) continue;
+      for (uint32_t m = k + 1; m < j; ++m) {
+        const uint32_t g = order[m];
+        if (mate[g] < 0 && tris[g] == tris[nextCorner(h)]) {
+          mate[h] = static_cast<int32_t>(g);
+          mate[g] = static_cast<int32_t>(h);
+          break;
+        }
+      }
+    }
+    i = j;
+  }
+
+  // 4. Fans: corners around a vertex joined through paired edges share one new vertex. If two
+  //    pairs of the same edge end up between the same two new vertices, that edge is cut
+  //    entirely and the fans are recomputed (each round removes pairings, so it ends).
+  std::vector<uint32_t> cornerVertex(halfEdges);
+  for (;;) {
+    UnionFind fans(halfEdges);
+    for (uint32_t h = 0; h < halfEdges; ++h) {
+      if (mate[h] < 0) continue;
+      const uint32_t g = static_cast<uint32_t>(mate[h]);
+      // h: a->b, g: b->a. Corner of h at a meets the corner of g's next (at a); likewise at b.
+      fans.unite(h, nextCorner(g));
+      fans.unite(nextCorner(h), g);
+    }
+    std::vector<uint32_t> rootId(halfEdges, UINT32_MAX);
+    cut.original.clear();
+    for (uint32_t c = 0; c < halfEdges; ++c) {
+      const uint32_t r = fans.find(c);
+      if (rootId[r] == UINT32_MAX) {
+        rootId[r] = static_cast<uint32_t>(cut.original.size());
+        cut.original.push_back(tris[c]);
+      }
+      cornerVertex[c] = rootId[r];
+    }
+    // Detect a directed edge of new vertices used twice.
+    std::vector<uint64_t> keys(halfEdges);
+    for (uint32_t h = 0; h < halfEdges; ++h)
+      keys[h] = (static_cast<uint64_t>(cornerVertex[h]) << 32) | cornerVertex[nextCorner(h)];
+    std::vector<uint32_t> byKey(halfEdges);
+    std::iota(byKey.begin(), byKey.end(), 0u);
+    std::sort(byKey.begin(), byKey.end(),
+              [&](uint32_t x, uint32_t y) { return keys[x] < keys[y]; });
+    bool changed = false;
+    for (uint32_t i = 1; i < halfEdges; ++i) {
+      if (keys[byKey[i]] != keys[byKey[i - 1]]) continue;
+      for (uint32_t h : {byKey[i], byKey[i - 1]}) {
+        const uint32_t g0 = group[h];
+        for (uint32_t k = g0; k < halfEdges && group[order[k]] == g0; ++k) {
+          if (mate[order[k]] >= 0) changed = true;
+          mate[order[k]] = -1;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  (void)prevCorner;
+  cut.vertexCount = static_cast<uint32_t>(cut.original.size());
+  cut.triangles = std::move(cornerVertex);
+  return cut;
+}
+
+}  // namespace wavemesh

@@ -1,0 +1,37 @@
+// Half-edge adjacency of an oriented manifold triangle mesh (with boundaries), built from a
+// plain triangle list. Half-edge h = 3f + i runs from corner i of face f to corner i + 1.
+// Shared by the simplifier (encoder) and the refinement (both sides).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace wavemesh {
+
+inline int32_t nextHalfEdge(int32_t h) { return (h % 3 == 2) ? h - 2 : h + 1; }
+inline int32_t prevHalfEdge(int32_t h) { return (h % 3 == 0) ? h + 2 : h - 1; }
+
+struct Topology {
+  const std::vector<uint32_t>* triangles = nullptr;  // 3 vertex ids per face
+  std::vector<int32_t> twin;        // opposite half-edge, -1 on a boundary
+  std::vector<int32_t> vertexEdge;  // one outgoing half-edge per vertex (the boundary one if
+                                    // the vertex is on a boundary), -1 if isolated
+  std::vector<uint32_t> valence;    // incident faces per vertex
+
+  // Builds the adjacency. Returns false when the triangles are not an oriented manifold: a
+  // directed edge used twice, a repeated vertex in a face, an id out of range, or a vertex
+  // whose faces form more than one fan.
+  bool build(const std::vector<uint32_t>& tris, uint32_t vertexCount);
+
+  uint32_t from(int32_t h) const { return (*triangles)[h]; }
+  uint32_t to(int32_t h) const { return (*triangles)[nextHalfEdge(h)]; }
+  bool onBoundary(uint32_t v) const { return vertexEdge[v] >= 0 && twin[vertexEdge[v]] < 0; }
+  // Next outgoing half-edge around from(h), turning towards the face before h's face.
+  // -1 at a boundary.
+  int32_t rotate(int32_t h) const { return twin[prevHalfEdge(h)]; }
+  // The half-edge a -> b, or -1. Costs the valence of a.
+  int32_t find(uint32_t a, uint32_t b) const;
+};
+
+}  // namespace wavemesh

@@ -1,0 +1,190 @@
+// The refinement of one level: how a coarse mesh and the level's connectivity symbols give
+// the finer mesh. Written once for both sides: the decoder reads each symbol from the
+// stream, the encoder answers it from the mesh it knows and writes it. The traversal order,
+// the symbol contexts and the numbering of new vertices and triangles are defined here only.
+//
+// Symbols of a level, in order (spec/bitstream.md, "Refinement"):
+//   1. regular flag: 1 if every coarse edge is split (an exact 1:4 subdivision); nothing
+//      else is coded for connectivity then.
+//   2. otherwise one split bit per coarse edge, edges visited face by face (faces in order,
+//      edges v0v1, v1v2, v2v0), each edge at its first visit.
+//   3. one diagonal bit per coarse face with exactly two split edges, faces in order.
+//   4. edge flips: for each face with exactly one split edge (faces in order) that is not yet
+//      part of a flip, its two unsplit edges are candidates when the face beyond is unsplit
+//      or has one split edge and is not part of a flip either. With a candidate, a flip bit;
+//      with two and a flip, a side bit (1: the edge v3 v1, 0: the edge v2 v3). A flipped
+//      edge (a, b) between fine faces (a, b, p) and (b, a, q) becomes (p, q): the faces
+//      become (a, q, p) and (q, b, p).
+// New vertices are numbered after the coarse ones in the order their edges are visited.
+// Each coarse face is replaced in place by its sub-faces (1, 2, 3 or 4), faces in order.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "entropy.h"
+#include "mesh_topology.h"
+#include "stream_format.h"
+
+namespace wavemesh {
+
+struct RefinementModels {
+  // Split-bit context: (edges of the face decided before, of which split) x boundary edge.
+  static constexpr int kSplitContexts = 12;
+  BitModel regular;
+  BitModel split[kSplitContexts];
+  BitModel diagonal;
+  BitModel flip[2];  // context: one or two candidate edges
+  BitModel side;
+};
+
+struct RefinedLevel {
+  std::vector<uint32_t> triangles;    // the finer mesh
+  std::vector<int32_t> splitEdge;     // per new vertex: the coarse half-edge it splits
+  bool regular = false;
+};
+
+// Refines `coarse` (with adjacency `topo`, `vertexCount` vertices). Returns false when the
+// finer mesh would exceed the decoder limits (corrupt stream).
+//
+// Symbols must provide:
+//   int regular(BitModel&)                 -- the regular flag
+//   int split(BitModel&, uint32_t a, uint32_t b)  -- is coarse edge (a, b) split?
+//   void newVertex(uint32_t id, int32_t halfEdge) -- a new vertex was numbered
+//   int diagonal(BitModel&, uint32_t v1, uint32_t v2, uint32_t m13, uint32_t m23)
+//                                          -- 0: quad diagonal v2-m13, 1: v1-m23
+//   int flip(BitModel&, const uint32_t* edges, int count) -- is one of the `count`
+//                                             candidate edges (2 ids each) flipped?
+//   int side(BitModel&, const uint32_t* edges)  -- 1 if the first of the two is the one
+template <class Symbols>
+bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
+            RefinementModels& models, Symbols& symbols, RefinedLevel* out) {
+  const size_t halfEdges = coarse.size();
+  std::vector<int32_t> mid(halfEdges, -1);  // new vertex on each half-edge's edge, or -1
+  out->triangles.clear();
+  out->splitEdge.clear();
+  out->regular = symbols.regular(models.regular) != 0;
+
+  uint32_t next = vertexCount;
+  for (size_t f = 0; f < halfEdges; f += 3) {
+    for (int i = 0; i < 3; ++i) {
+      const int32_t h = static_cast<int32_t>(f) + i;
+      const int32_t t = topo.twin[h];
+      if (t >= 0 && t < h) {
+        mid[h] = mid[t];  // decided when the edge was first visited
+        continue;
+      }
+      int bit = 1;
+      if (!out->regular) {
+        int decided = 0, splits = 0;
+        for (int j = 0; j < 3; ++j) {
+          if (j == i) continue;
+          const int32_t g = static_cast<int32_t>(f) + j;
+          const int32_t gt = topo.twin[g];
+          if (j < i || (gt >= 0 && gt < g)) {
+            ++decided;
+            splits += mid[j < i ? g : gt] >= 0;
+          }
+        }
+        const int ctx = (decided * (decided + 1) / 2 + splits) * 2 + (t < 0);
+        bit = symbols.split(models.split[ctx], coarse[h], coarse[nextHalfEdge(h)]);
+      }
+      if (bit) {
+        if (next >= kMaxVertices) return false;
+        mid[h] = static_cast<int32_t>(next);
+        if (t >= 0) mid[t] = mid[h];
+        out->splitEdge.push_back(h);
+        symbols.newVertex(next, h);
+        ++next;
+      }
+    }
+  }
+
+  auto emit = [&](uint32_t a, uint32_t b, uint32_t c) { out->triangles.insert(out->triangles.end(), {a, b, c}); };
+  const size_t faceCount = halfEdges / 3;
+  std::vector<uint32_t> firstSub(faceCount);  // first fine face of each coarse face
+  std::vector<uint8_t> splitCount(faceCount);
+  for (size_t f = 0; f < halfEdges; f += 3) {
+    firstSub[f / 3] = static_cast<uint32_t>(out->triangles.size() / 3);
+    splitCount[f / 3] = static_cast<uint8_t>((mid[f] >= 0) + (mid[f + 1] >= 0) + (mid[f + 2] >= 0));
+    const uint32_t v[3] = {coarse[f], coarse[f + 1], coarse[f + 2]};
+    const int32_t m[3] = {mid[f], mid[f + 1], mid[f + 2]};  // m[i] on edge v[i] v[i+1]
+    const int splits = (m[0] >= 0) + (m[1] >= 0) + (m[2] >= 0);
+    if (out->triangles.size() / 3 + 4 > kMaxTriangles) return false;
+    if (splits == 0) {
+      emit(v[0], v[1], v[2]);
+    } else if (splits == 3) {
+      const uint32_t m01 = m[0], m12 = m[1], m20 = m[2];
+      emit(v[0], m01, m20);
+      emit(m01, v[1], m12);
+      emit(m20, m12, v[2]);
+      emit(m01, m12, m20);
+    } else if (splits == 1) {
+      const int i = m[0] >= 0 ? 0 : m[1] >= 0 ? 1 : 2;  // split edge v1 v2 = v[i] v[i+1]
+      const uint32_t v1 = v[i], v2 = v[(i + 1) % 3], v3 = v[(i + 2) % 3], mm = m[i];
+      emit(v1, mm, v3);
+      emit(mm, v2, v3);
+    } else {
+      const int i = m[0] < 0 ? 0 : m[1] < 0 ? 1 : 2;  // unsplit edge v1 v2 = v[i] v[i+1]
+      const uint32_t v1 = v[i], v2 = v[(i + 1) % 3], v3 = v[(i + 2) % 3];
+      const uint32_t m13 = m[(i + 2) % 3], m23 = m[(i + 1) % 3];
+      emit(v3, m13, m23);
+      if (symbols.diagonal(models.diagonal, v1, v2, m13, m23) == 0) {
+        emit(v1, v2, m13);
+        emit(m23, m13, v2);
+      } else {
+        emit(m23, m13, v1);
+        emit(v2, m23, v1);
+      }
+    }
+  }
+
+  // Edge flips.
+  std::vector<uint8_t> involved(faceCount, 0);
+  auto candidate = [&](int32_t h) {  // coarse half-edge h of a 1:2 face: may it flip?
+    const int32_t t = topo.twin[h];
+    if (t < 0) return false;
+    const size_t g = static_cast<size_t>(t) / 3;
+    return !involved[g] && splitCount[g] <= 1;
+  };
+  // The fine face of coarse face g holding the directed edge a -> b.
+  auto subFaceWith = [&](size_t g, uint32_t a, uint32_t b) -> int64_t {
+    const uint32_t count = splitCount[g] + 1;
+    for (uint32_t s = firstSub[g]; s < firstSub[g] + count; ++s)
+      for (int k = 0; k < 3; ++k)
+        if (out->triangles[3 * s + k] == a && out->triangles[3 * s + (k + 1) % 3] == b) return s;
+    return -1;
+  };
+  for (size_t f = 0; f < faceCount; ++f) {
+    if (splitCount[f] != 1 || involved[f]) continue;
+    const size_t h0 = 3 * f;
+    const int i = mid[h0] >= 0 ? 0 : mid[h0 + 1] >= 0 ? 1 : 2;
+    const int32_t left = static_cast<int32_t>(h0 + (i + 2) % 3), right = static_cast<int32_t>(h0 + (i + 1) % 3);
+    int32_t cands[2];
+    int count = 0;
+    if (candidate(left)) cands[count++] = left;
+    if (candidate(right)) cands[count++] = right;
+    if (count == 0) continue;
+    uint32_t edges[4];
+    for (int k = 0; k < count; ++k) {
+      edges[2 * k] = coarse[cands[k]];
+      edges[2 * k + 1] = coarse[nextHalfEdge(cands[k])];
+    }
+    if (!symbols.flip(models.flip[count - 1], edges, count)) continue;
+    const int32_t chosen = count == 1 || symbols.side(models.side, edges) ? cands[0] : cands[1];
+    const size_t g = static_cast<size_t>(topo.twin[chosen]) / 3;
+    const uint32_t a = coarse[chosen], b = coarse[nextHalfEdge(chosen)];
+    const int64_t f1 = subFaceWith(f, a, b), f2 = subFaceWith(g, b, a);
+    if (f1 < 0 || f2 < 0) return false;
+    involved[f] = involved[g] = 1;
+    uint32_t* t1 = &out->triangles[3 * f1];
+    uint32_t* t2 = &out->triangles[3 * f2];
+    const uint32_t p = t1[0] != a && t1[0] != b ? t1[0] : t1[1] != a && t1[1] != b ? t1[1] : t1[2];
+    const uint32_t q = t2[0] != a && t2[0] != b ? t2[0] : t2[1] != a && t2[1] != b ? t2[1] : t2[2];
+    t1[0] = a, t1[1] = q, t1[2] = p;
+    t2[0] = q, t2[1] = b, t2[2] = p;
+  }
+  return true;
+}
+
+}  // namespace wavemesh

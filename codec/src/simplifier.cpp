@@ -1,0 +1,590 @@
+#include "simplifier.h"
+
+#include <unordered_map>
+#include <unordered_set>
+
+namespace wavemesh {
+namespace {
+
+enum VertexState : uint8_t { kFree = 0, kParent = 1, kChild = 2 };
+
+inline uint64_t pairKey(uint32_t a, uint32_t b) {
+  return a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
+}
+
+struct ChildSpec {
+  uint32_t vertex, p1, p2;
+};
+
+// A front edge: the uncovered side of a coarse edge. `he` is a fine half-edge in an
+// uncovered face leaving the coarse edge's first endpoint u: u -> w when the coarse edge is
+// not split (child < 0), u -> child when it is.
+struct Gate {
+  int32_t he;
+  int32_t child;
+};
+
+class Simplifier {
+ public:
+  Simplifier(const std::vector<uint32_t>& tri, const Topology& topo, uint32_t n)
+      : tri_(tri), topo_(topo), n_(n), faceCount_(static_cast<uint32_t>(tri.size() / 3)) {
+    state_.assign(n, kFree);
+    parentA_.assign(n, 0);
+    parentB_.assign(n, 0);
+    remaining_.assign(topo.valence.begin(), topo.valence.end());
+    cover_.assign(faceCount_, -1);
+    childFaces_.assign(2 * size_t{n}, -1);
+    pairChild_.reserve(n / 2 + 16);
+  }
+
+  void run(SimplifiedLevel* out) {
+    // Seed groups with an irregular corner first (the paper's rule: in a 1:4 hierarchy the
+    // irregular vertices are the old ones), then any 4:1 seed; each grown by 4:1 merges only.
+    for (int pass = 0; pass < 2; ++pass) {
+      for (uint32_t f = 0; f < faceCount_; ++f) {
+        if (cover_[f] < 0 && trySeed(f, pass == 0)) growRegular();
+      }
+    }
+    growIrregular();
+    repair();
+    output(out);
+  }
+
+ private:
+  // --- local mesh queries -------------------------------------------------------------
+  uint32_t face(int32_t h) const { return static_cast<uint32_t>(h) / 3; }
+  uint32_t from(int32_t h) const { return tri_[h]; }
+  uint32_t to(int32_t h) const { return tri_[nextHalfEdge(h)]; }
+  uint32_t apex(int32_t h) const { return tri_[prevHalfEdge(h)]; }
+  // Half-edge across from h (same edge, other face), -1 on a boundary.
+  int32_t across(int32_t h) const { return h < 0 ? -1 : topo_.twin[h]; }
+  bool isFineEdge(uint32_t a, uint32_t b) const { return topo_.find(a, b) >= 0 || topo_.find(b, a) >= 0; }
+  bool open(int32_t h) const { return h >= 0 && cover_[face(h)] < 0; }
+
+  // --- merge validation and application -------------------------------------------------
+  bool validChild(const ChildSpec& c, const uint32_t* faces, int nf) const {
+    const uint32_t v = c.vertex;
+    if (state_[v] == kParent || c.p1 == c.p2 || v == c.p1 || v == c.p2) return false;
+    int used = 0;
+    for (int i = 0; i < nf; ++i) {
+      const uint32_t* t = &tri_[3 * faces[i]];
+      used += (t[0] == v) + (t[1] == v) + (t[2] == v);
+    }
+    if (state_[v] == kChild) {
+      // The other side of an edge split earlier: it must close the child's star exactly.
+      return pairKey(parentA_[v], parentB_[v]) == pairKey(c.p1, c.p2) && remaining_[v] == static_cast<uint32_t>(used);
+    }
+    if (topo_.onBoundary(v)) {
+      if (static_cast<uint32_t>(used) != topo_.valence[v]) return false;
+    } else {
+      // The faces left on the other side must form a 1:2 (2 faces) or a 1:3 / 1:4 corner (3).
+      const uint32_t rest = topo_.valence[v] - used;
+      if (rest != 2 && rest != 3) return false;
+    }
+    return pairChild_.find(pairKey(c.p1, c.p2)) == pairChild_.end() && !isFineEdge(c.p1, c.p2);
+  }
+
+  // Validates and applies a merge of `nf` fine faces into coarse face (cv[0], cv[1], cv[2])
+  // whose split edges carry the children `ch`. Returns false (changing nothing) if invalid.
+  // Besides the local rules, a merge must leave every unfinished child with at least one
+  // way to finish (look-ahead), otherwise two children could block each other for good.
+  //
+  // A swap merge also gives `second`, a coarse triangle without child next to the first one;
+  // their common edge `diagonal` is not a fine edge: the refinement flips it.
+  bool merge(const uint32_t cv[3], const ChildSpec* ch, int nc, const uint32_t* faces, int nf,
+             const uint32_t* second = nullptr, uint64_t diagonal = 0) {
+    for (int i = 0; i < nf; ++i) {
+      if (cover_[faces[i]] >= 0) return false;
+      for (int j = 0; j < i; ++j)
+        if (faces[i] == faces[j]) return false;
+    }
+    if (cv[0] == cv[1] || cv[1] == cv[2] || cv[2] == cv[0]) return false;
+    for (int i = 0; i < 3; ++i)
+      if (state_[cv[i]] == kChild) return false;
+    if (second) {
+      if (second[0] == second[1] || second[1] == second[2] || second[2] == second[0]) return false;
+      for (int i = 0; i < 3; ++i)
+        if (state_[second[i]] == kChild) return false;
+      const uint32_t a = static_cast<uint32_t>(diagonal >> 32), b = static_cast<uint32_t>(diagonal);
+      if (isFineEdge(a, b) || pairChild_.count(diagonal) || diagonals_.count(diagonal)) return false;
+    }
+    for (int i = 0; i < nc; ++i) {
+      for (int k = 0; k < 3; ++k)
+        if (ch[i].vertex == cv[k] || (second && ch[i].vertex == second[k])) return false;
+      if (diagonals_.count(pairKey(ch[i].p1, ch[i].p2))) return false;
+      for (int j = 0; j < i; ++j)
+        if (ch[i].vertex == ch[j].vertex || pairKey(ch[i].p1, ch[i].p2) == pairKey(ch[j].p1, ch[j].p2)) return false;
+      if (!validChild(ch[i], faces, nf)) return false;
+    }
+    if (dryRun_) return true;
+
+    // Apply tentatively, remembering what to undo.
+    const int32_t id = static_cast<int32_t>(coarse_.size());
+    uint32_t changed[9];
+    uint8_t oldState[9];
+    int nChanged = 0;
+    for (int i = 0; i < nf; ++i) {
+      cover_[faces[i]] = id;
+      for (int k = 0; k < 3; ++k) --remaining_[tri_[3 * faces[i] + k]];
+    }
+    for (int i = 0; i < 6; ++i) {
+      const uint32_t v = i < 3 ? cv[i] : second ? second[i - 3] : cv[0];
+      if (state_[v] != kFree) continue;
+      changed[nChanged] = v;
+      oldState[nChanged++] = kFree;
+      state_[v] = kParent;
+    }
+    for (int i = 0; i < nc; ++i) {
+      const uint32_t v = ch[i].vertex;
+      if (state_[v] == kChild) continue;
+      changed[nChanged] = v;
+      oldState[nChanged++] = kFree;
+      state_[v] = kChild;
+      parentA_[v] = ch[i].p1;
+      parentB_[v] = ch[i].p2;
+      pairChild_[pairKey(ch[i].p1, ch[i].p2)] = v;
+    }
+    // Look-ahead: every unfinished child around the faces just covered must keep a way to
+    // finish (the merge may have taken a face, a vertex or an edge it needed).
+    bool ok = true;
+    if (!repairing_) {
+      uint32_t around[12];
+      int nAround = 0;
+      for (int i = 0; i < nf; ++i)
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t v = tri_[3 * faces[i] + k];
+          bool seen = false;
+          for (int j = 0; j < nAround; ++j) seen |= around[j] == v;
+          if (!seen) around[nAround++] = v;
+        }
+      for (int i = 0; i < nAround && ok; ++i) {
+        const uint32_t v = around[i];
+        if (state_[v] == kChild && remaining_[v] > 0 && !completable(v)) ok = false;
+        int32_t h = topo_.vertexEdge[v];
+        for (uint32_t k = 0; ok && k < topo_.valence[v] && h >= 0; ++k, h = topo_.rotate(h)) {
+          const uint32_t nb = to(h);
+          if (state_[nb] == kChild && remaining_[nb] > 0 && !completable(nb)) ok = false;
+          if (k + 1 == topo_.valence[v] && topo_.onBoundary(v)) {
+            const uint32_t last = apex(h);  // the boundary fan's far end
+            if (state_[last] == kChild && remaining_[last] > 0 && !completable(last)) ok = false;
+          }
+        }
+      }
+    }
+    if (!ok) {
+      for (int i = 0; i < nf; ++i) {
+        cover_[faces[i]] = -1;
+        for (int k = 0; k < 3; ++k) ++remaining_[tri_[3 * faces[i] + k]];
+      }
+      for (int i = 0; i < nChanged; ++i) {
+        if (state_[changed[i]] == kChild) pairChild_.erase(pairKey(parentA_[changed[i]], parentB_[changed[i]]));
+        state_[changed[i]] = oldState[i];
+      }
+      return false;
+    }
+
+    Coarse c;
+    for (int i = 0; i < 3; ++i) c.v[i] = cv[i];
+    if (second) {
+      for (int i = 0; i < 3; ++i) c.v[3 + i] = second[i];
+      c.diagonal = diagonal;
+      diagonals_.insert(diagonal);
+    }
+    c.nt = second ? 2 : 1;
+    c.nf = static_cast<uint8_t>(nf);
+    c.nc = static_cast<uint8_t>(nc);
+    for (int i = 0; i < nc; ++i) c.children[i] = ch[i].vertex;
+    for (int i = 0; i < nf; ++i) c.faces[i] = faces[i];
+    coarse_.push_back(c);
+    for (int i = 0; i < nc; ++i) {
+      const uint32_t v = ch[i].vertex;
+      childFaces_[2 * size_t{v} + (childFaces_[2 * size_t{v}] >= 0 ? 1 : 0)] = id;
+    }
+    pushGates(id, ch, nc);
+    return true;
+  }
+
+  // The half-edge parent -> c that starts c's open fan, or -1.
+  int32_t openGate(uint32_t c) const {
+    int32_t h = topo_.vertexEdge[c];
+    for (uint32_t k = 0; k < topo_.valence[c] && h >= 0; ++k, h = topo_.rotate(h)) {
+      const int32_t in = prevHalfEdge(h);  // s -> c
+      const uint32_t s = from(in);
+      if (!open(in) || (s != parentA_[c] && s != parentB_[c])) continue;
+      const uint32_t w = s == parentA_[c] ? parentB_[c] : parentA_[c];
+      int32_t fanIn[4];
+      if (fan(in, c, w, fanIn) != 0) return in;
+    }
+    return -1;
+  }
+
+  // Whether unfinished child c still has a valid merge on its open side (dry run).
+  bool completable(uint32_t c) {
+    const int32_t in = openGate(c);
+    if (in < 0) return false;
+    const bool saved = dryRun_;
+    dryRun_ = true;
+    const bool result = tryGate({in, static_cast<int32_t>(c)}, false);
+    dryRun_ = saved;
+    return result;
+  }
+
+  // Fine half-edge a -> b inside the faces of coarse face `id`, or -1.
+  int32_t halfEdgeIn(int32_t id, uint32_t a, uint32_t b) const {
+    const Coarse& c = coarse_[id];
+    for (int i = 0; i < c.nf; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const int32_t h = static_cast<int32_t>(3 * c.faces[i]) + k;
+        if (from(h) == a && to(h) == b) return h;
+      }
+    return -1;
+  }
+
+  void pushGates(int32_t id, const ChildSpec* ch, int nc) {
+    const Coarse& c = coarse_[id];
+    for (int i = 0; i < 3 * c.nt; ++i) {
+      const uint32_t a = c.v[i], b = c.v[i % 3 == 2 ? i - 2 : i + 1];
+      if (c.nt == 2 && pairKey(a, b) == c.diagonal) continue;
+      int32_t child = -1;
+      for (int k = 0; k < nc; ++k)
+        if (pairKey(ch[k].p1, ch[k].p2) == pairKey(a, b)) child = static_cast<int32_t>(ch[k].vertex);
+      if (child < 0) {
+        const int32_t g = across(halfEdgeIn(id, a, b));
+        if (open(g)) general_.push_back({g, -1});
+      } else {
+        // The other side's face holds b -> child.
+        const int32_t g = across(halfEdgeIn(id, static_cast<uint32_t>(child), b));
+        if (open(g)) regular_.push_back({g, child});
+      }
+    }
+  }
+
+  // --- patterns -------------------------------------------------------------------------
+  // 4:1 seed: face f is the centre; its three neighbours are the corners.
+  bool trySeed(uint32_t f, bool needIrregularCorner) {
+    const int32_t ha = static_cast<int32_t>(3 * f), hb = ha + 1, hc = ha + 2;
+    const int32_t ta = across(ha), tb = across(hb), tc = across(hc);
+    if (!open(ta) || !open(tb) || !open(tc)) return false;
+    const uint32_t a = from(ha), b = from(hb), c = from(hc);
+    const uint32_t B = apex(ta), C = apex(tb), A = apex(tc);
+    if (needIrregularCorner) {
+      bool irregular = false;
+      for (uint32_t v : {A, B, C}) irregular |= !topo_.onBoundary(v) && topo_.valence[v] != 6;
+      if (!irregular) return false;
+    }
+    const uint32_t cv[3] = {A, B, C};
+    const ChildSpec ch[3] = {{a, A, B}, {b, B, C}, {c, C, A}};
+    const uint32_t faces[4] = {f, face(ta), face(tb), face(tc)};
+    return merge(cv, ch, 3, faces, 4);
+  }
+
+  // Faces around child m on the uncovered side, from u -> m to m -> w. Returns the count
+  // (0 if the fan is not closed by w within 4 faces); fills the incoming half-edges.
+  int fan(int32_t he, uint32_t m, uint32_t w, int32_t in[4]) const {
+    int32_t cur = he;
+    for (int k = 0; k < 4; ++k) {
+      if (!open(cur) || to(cur) != m) return 0;
+      in[k] = cur;
+      if (to(nextHalfEdge(cur)) == w) return k + 1;
+      cur = across(nextHalfEdge(cur));
+    }
+    return 0;
+  }
+
+  bool tryGate(const Gate& g, bool regularOnly) {
+    if (!open(g.he)) return false;
+    const int32_t h = g.he;
+    const uint32_t u = from(h);
+    if (g.child < 0) {
+      if (regularOnly) return false;
+      return tryUnsplitGate(h, u, to(h));
+    }
+    const uint32_t m = static_cast<uint32_t>(g.child);
+    if (state_[m] != kChild || remaining_[m] == 0) return false;
+    const uint32_t w = parentA_[m] == u ? parentB_[m] : parentA_[m];
+    int32_t in[4];
+    const int k = fan(h, m, w, in);
+    if (k == 0 || static_cast<uint32_t>(k) != remaining_[m]) return false;
+    const ChildSpec cm = {m, u, w};
+    if (k == 3) {
+      const uint32_t x = apex(in[0]), y = apex(in[1]);
+      const uint32_t g1 = face(in[0]), g2 = face(in[1]), g3 = face(in[2]);
+      // 4:1: the face beyond x -> y completes the corner at z.
+      const int32_t t = across(prevHalfEdge(in[1]));
+      if (open(t)) {
+        const uint32_t z = apex(t);
+        const uint32_t cv[3] = {u, w, z};
+        const ChildSpec ch[3] = {cm, {y, w, z}, {x, z, u}};
+        const uint32_t faces[4] = {g1, g2, g3, face(t)};
+        if (merge(cv, ch, 3, faces, 4)) return true;
+      }
+      if (regularOnly) return false;
+      const uint32_t faces[3] = {g1, g2, g3};
+      {  // 3:1, x splits (y, u)
+        const uint32_t cv[3] = {u, w, y};
+        const ChildSpec ch[2] = {cm, {x, y, u}};
+        if (merge(cv, ch, 2, faces, 3)) return true;
+      }
+      {  // 3:1, y splits (w, x)
+        const uint32_t cv[3] = {u, w, x};
+        const ChildSpec ch[2] = {cm, {y, w, x}};
+        if (merge(cv, ch, 2, faces, 3)) return true;
+      }
+      if (open(t)) {  // swaps of two 1:2 faces over the 4:1 area, one diagonal flipped
+        const uint32_t z = apex(t);
+        const uint32_t faces4[4] = {g1, g2, g3, face(t)};
+        {  // (u, w, y) and (z, u, y), x splits (z, u); u-y flipped into m-x
+          const uint32_t cv[3] = {u, w, y}, second[3] = {z, u, y};
+          const ChildSpec ch[2] = {cm, {x, z, u}};
+          if (merge(cv, ch, 2, faces4, 4, second, pairKey(u, y))) return true;
+        }
+        {  // (u, w, x) and (w, z, x), y splits (w, z); w-x flipped into m-y
+          const uint32_t cv[3] = {u, w, x}, second[3] = {w, z, x};
+          const ChildSpec ch[2] = {cm, {y, w, z}};
+          if (merge(cv, ch, 2, faces4, 4, second, pairKey(w, x))) return true;
+        }
+      }
+      {  // swap: 1:2 (u, w, y) beside 1:1 (u, y, x), edge u-y flipped into m-x
+        const uint32_t cv[3] = {u, w, y}, second[3] = {u, y, x};
+        if (merge(cv, &cm, 1, faces, 3, second, pairKey(u, y))) return true;
+      }
+      {  // swap: 1:2 (u, w, x) beside 1:1 (x, w, y), edge w-x flipped into m-y
+        const uint32_t cv[3] = {u, w, x}, second[3] = {x, w, y};
+        if (merge(cv, &cm, 1, faces, 3, second, pairKey(w, x))) return true;
+      }
+      return false;
+    }
+    if (k != 2 || regularOnly) return false;
+    const uint32_t x = apex(in[0]);
+    const uint32_t g1 = face(in[0]), g2 = face(in[1]);
+    {  // 3:1, x splits (w, r), r beyond x -> u
+      const int32_t t = across(prevHalfEdge(in[0]));
+      if (open(t)) {
+        const uint32_t r = apex(t);
+        const uint32_t cv[3] = {u, w, r};
+        const ChildSpec ch[2] = {cm, {x, w, r}};
+        const uint32_t faces[3] = {g1, g2, face(t)};
+        if (merge(cv, ch, 2, faces, 3)) return true;
+      }
+    }
+    {  // 3:1, x splits (s, u), s beyond w -> x
+      const int32_t t = across(prevHalfEdge(in[1]));
+      if (open(t)) {
+        const uint32_t s = apex(t);
+        const uint32_t cv[3] = {u, w, s};
+        const ChildSpec ch[2] = {cm, {x, s, u}};
+        const uint32_t faces[3] = {g1, g2, face(t)};
+        if (merge(cv, ch, 2, faces, 3)) return true;
+      }
+    }
+    const uint32_t cv[3] = {u, w, x};  // 2:1
+    const uint32_t faces[2] = {g1, g2};
+    return merge(cv, &cm, 1, faces, 2);
+  }
+
+  // The coarse edge u -> w is a fine edge; its uncovered face is (u, w, x).
+  bool tryUnsplitGate(int32_t h, uint32_t u, uint32_t w) {
+    const uint32_t x = apex(h);
+    const uint32_t f1 = face(h);
+    const int32_t tn = across(nextHalfEdge(h));  // beyond w -> x
+    const int32_t tp = across(prevHalfEdge(h));  // beyond x -> u
+    if (open(tn)) {  // 3:1, x splits (u, r), y splits (w, r)
+      const uint32_t y = apex(tn);
+      const int32_t t3 = across(prevHalfEdge(tn));
+      if (open(t3)) {
+        const uint32_t r = apex(t3);
+        const uint32_t cv[3] = {u, w, r};
+        const ChildSpec ch[2] = {{x, u, r}, {y, w, r}};
+        const uint32_t faces[3] = {f1, face(tn), face(t3)};
+        if (merge(cv, ch, 2, faces, 3)) return true;
+      }
+    }
+    if (open(tp)) {  // 3:1, x splits (w, r), y splits (u, r)
+      const uint32_t y = apex(tp);
+      const int32_t t3 = across(nextHalfEdge(tp));
+      if (open(t3)) {
+        const uint32_t r = apex(t3);
+        const uint32_t cv[3] = {u, w, r};
+        const ChildSpec ch[2] = {{x, w, r}, {y, u, r}};
+        const uint32_t faces[3] = {f1, face(tp), face(t3)};
+        if (merge(cv, ch, 2, faces, 3)) return true;
+      }
+    }
+    if (open(tp)) {  // 2:1, x splits (w, r)
+      const uint32_t r = apex(tp);
+      const uint32_t cv[3] = {u, w, r};
+      const ChildSpec ch = {x, w, r};
+      const uint32_t faces[2] = {f1, face(tp)};
+      if (merge(cv, &ch, 1, faces, 2)) return true;
+    }
+    if (open(tn)) {  // 2:1, x splits (r, u)
+      const uint32_t r = apex(tn);
+      const uint32_t cv[3] = {u, w, r};
+      const ChildSpec ch = {x, r, u};
+      const uint32_t faces[2] = {f1, face(tn)};
+      if (merge(cv, &ch, 1, faces, 2)) return true;
+    }
+    const uint32_t cv[3] = {u, w, x};  // 1:1
+    return merge(cv, nullptr, 0, &f1, 1);
+  }
+
+  // --- growth ---------------------------------------------------------------------------
+  void growRegular() {
+    while (regularHead_ < regular_.size()) {
+      const Gate g = regular_[regularHead_++];
+      if (!tryGate(g, true) && open(g.he)) split_.push_back(g);
+    }
+  }
+
+  void growIrregular() {
+    uint32_t scan = 0;
+    for (;;) {
+      growRegular();
+      // Finish the children already made before anything else: the longer a child waits,
+      // the likelier its neighbours become children of other edges and block it.
+      if (splitHead_ < split_.size()) {
+        tryGate(split_[splitHead_++], false);
+        continue;
+      }
+      if (generalHead_ == general_.size()) {
+        // A region no front reaches (a component without any 4:1 seed): start it from its
+        // first uncovered face whose vertices may all stay.
+        while (scan < faceCount_) {
+          const uint32_t* t = &tri_[3 * scan];
+          if (cover_[scan] < 0 && state_[t[0]] != kChild && state_[t[1]] != kChild && state_[t[2]] != kChild) break;
+          ++scan;
+        }
+        if (scan == faceCount_) return;
+        general_.push_back({static_cast<int32_t>(3 * scan), -1});
+        ++scan;
+      }
+      tryGate(general_[generalHead_++], false);
+    }
+  }
+
+  // --- repair: every face covered, every child's star complete ---------------------------
+  // An unfinished child is finished with any valid pattern (no look-ahead now); if none is
+  // left it stays a vertex, and the merge that made it a child is dissolved. The other
+  // children of that merge are then finished again without it (a 4:1 becomes a swap of two
+  // 1:2, a 3:1 a 2:1 and a 1:1, ...), so a failure stays local instead of cascading.
+  void dissolve(int32_t id, std::vector<uint32_t>* orphans) {
+    Coarse& c = coarse_[id];
+    if (!c.alive) return;
+    c.alive = false;
+    if (c.nt == 2) diagonals_.erase(c.diagonal);
+    for (int i = 0; i < c.nf; ++i) {
+      cover_[c.faces[i]] = -1;
+      for (int j = 0; j < 3; ++j) ++remaining_[tri_[3 * c.faces[i] + j]];
+    }
+    for (int i = 0; i < c.nc; ++i) {
+      const uint32_t v = c.children[i];
+      int32_t* slots = &childFaces_[2 * size_t{v}];
+      if (slots[0] == id) slots[0] = slots[1];
+      slots[1] = -1;
+      if (state_[v] == kChild) orphans->push_back(v);
+    }
+  }
+
+  void demote(uint32_t v, std::vector<uint32_t>* orphans) {
+    state_[v] = kParent;
+    pairChild_.erase(pairKey(parentA_[v], parentB_[v]));
+    for (int k = 0; k < 2; ++k) {
+      const int32_t id = childFaces_[2 * size_t{v} + k];
+      if (id >= 0) dissolve(id, orphans);
+    }
+    childFaces_[2 * size_t{v}] = childFaces_[2 * size_t{v} + 1] = -1;
+  }
+
+  void repair() {
+    repairing_ = true;
+    std::vector<uint32_t> work;
+    for (uint32_t v = 0; v < n_; ++v)
+      if (state_[v] == kChild && remaining_[v] > 0) work.push_back(v);
+    for (;;) {
+      while (!work.empty()) {
+        const uint32_t c = work.back();
+        work.pop_back();
+        if (state_[c] != kChild || remaining_[c] == 0) continue;
+        const int32_t gate = openGate(c);
+        const size_t before = coarse_.size();
+        if (gate >= 0 && tryGate({gate, static_cast<int32_t>(c)}, false)) {
+          const Coarse& m = coarse_[before];
+          for (int i = 0; i < m.nc; ++i)
+            if (remaining_[m.children[i]] > 0) work.push_back(m.children[i]);
+          continue;
+        }
+        demote(c, &work);
+      }
+      // Faces left over pass 1:1; one with an unfinished child sends it back to work.
+      for (uint32_t f = 0; f < faceCount_; ++f) {
+        if (cover_[f] >= 0) continue;
+        bool blocked = false;
+        for (int k = 0; k < 3; ++k) {
+          const uint32_t v = tri_[3 * f + k];
+          if (state_[v] == kChild) {
+            work.push_back(v);
+            blocked = true;
+          }
+        }
+        if (blocked) continue;
+        const uint32_t cv[3] = {tri_[3 * f], tri_[3 * f + 1], tri_[3 * f + 2]};
+        merge(cv, nullptr, 0, &f, 1);
+      }
+      if (work.empty()) break;
+    }
+    repairing_ = false;
+  }
+
+  void output(SimplifiedLevel* out) {
+    out->coarse.clear();
+    out->children.clear();
+    out->parentA.clear();
+    out->parentB.clear();
+    for (const Coarse& c : coarse_)
+      if (c.alive) out->coarse.insert(out->coarse.end(), c.v, c.v + 3 * c.nt);
+    for (uint32_t v = 0; v < n_; ++v) {
+      if (state_[v] != kChild) continue;
+      out->children.push_back(v);
+      out->parentA.push_back(parentA_[v]);
+      out->parentB.push_back(parentB_[v]);
+    }
+  }
+
+  struct Coarse {
+    uint32_t v[6];         // one coarse triangle, or two for a swap merge
+    uint32_t faces[4];     // the fine faces covered
+    uint64_t diagonal = 0;  // swap merge: the flipped edge
+    uint32_t children[3];
+    uint8_t nc = 0;
+    uint8_t nt = 1;
+    uint8_t nf = 0;
+    bool alive = true;
+  };
+
+  const std::vector<uint32_t>& tri_;
+  const Topology& topo_;
+  const uint32_t n_;
+  const uint32_t faceCount_;
+  std::vector<uint8_t> state_;
+  std::vector<uint32_t> parentA_, parentB_;
+  std::vector<uint32_t> remaining_;  // uncovered faces around each vertex
+  std::vector<int32_t> cover_;       // fine face -> coarse face, -1 if uncovered
+  std::vector<int32_t> childFaces_;  // per vertex: the (up to 2) coarse faces it is a child of
+  std::vector<Coarse> coarse_;
+  std::unordered_map<uint64_t, uint32_t> pairChild_;  // split coarse edge -> its child
+  std::unordered_set<uint64_t> diagonals_;            // coarse edges flipped by the refinement
+  bool dryRun_ = false;     // merge() only validates
+  bool repairing_ = false;  // merge() skips the look-ahead
+  std::vector<Gate> regular_, split_, general_;  // 4:1 candidates, other split edges, the rest
+  size_t regularHead_ = 0, splitHead_ = 0, generalHead_ = 0;
+};
+
+}  // namespace
+
+void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint32_t vertexCount,
+                   SimplifiedLevel* out) {
+  Simplifier s(fine, topo, vertexCount);
+  s.run(out);
+}
+
+}  // namespace wavemesh
