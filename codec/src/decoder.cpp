@@ -22,6 +22,8 @@ struct DecoderSymbols {
   int regular(BitModel& m) { return rc.decode(m); }
   int split(BitModel& m, uint32_t, uint32_t) { return rc.decode(m); }
   void newVertex(uint32_t, int32_t) {}
+  int centre(BitModel& m, const uint32_t*) { return rc.decode(m); }
+  void newCentre(uint32_t, const uint32_t*) {}
   int diagonal(BitModel& m, uint32_t, uint32_t, uint32_t, uint32_t) { return rc.decode(m); }
   int flip(BitModel& m, const uint32_t*, int) { return rc.decode(m); }
   int side(BitModel& m, const uint32_t*) { return rc.decode(m); }
@@ -109,11 +111,11 @@ struct StreamDecoder::State {
       if (!refine(triangles, topo, coarseVertices, refinementModels, symbols, &refined))
         return corrupt(k, "refinement exceeds the decoder limits");
     }
-    if (coarseVertices + refined.splitEdge.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
+    if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
       return corrupt(k, "refinement does not match the level's counts");
     {
       RangeDecoder rc(geom->data, geom->size);
-      if (!decodeLevelGeometry(rc, geometryModels, triangles, topo, refined.splitEdge, &positions, bits))
+      if (!decodeLevelGeometry(rc, geometryModels, triangles, topo, refined, &positions, bits))
         return corrupt(k, "position outside the grid");
     }
     triangles = std::move(refined.triangles);

@@ -31,8 +31,11 @@ inline uint64_t pairKey(uint32_t a, uint32_t b) {
 // level by splitting the edges listed in `childOf`.
 struct PyramidLevel {
   std::vector<uint32_t> fine;
-  std::unordered_map<uint64_t, uint32_t> childOf;  // coarse edge (parent pair) -> child
+  std::unordered_map<uint64_t, uint32_t> childOf;   // coarse edge (parent pair) -> child
+  std::unordered_map<uint64_t, uint32_t> centreOf;  // directed edge of a 1:3 split face -> centre
 };
+
+inline uint64_t directedKey(uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; }
 
 // A level worth coding removes enough vertices to pay for its symbols and framing.
 bool worthALevel(size_t removed, size_t vertices) { return removed >= 4 && removed * 50 >= vertices; }
@@ -75,6 +78,14 @@ struct EncoderSymbols {
   }
   void newVertex(uint32_t, int32_t h) {
     decToGlobal.push_back(level.childOf.at(pairKey(decToGlobal[coarse[h]], decToGlobal[coarse[nextHalfEdge(h)]])));
+  }
+  int centre(BitModel& m, const uint32_t* f) {
+    const int bit = level.centreOf.count(directedKey(decToGlobal[f[0]], decToGlobal[f[1]])) != 0;
+    rc.encode(m, bit);
+    return bit;
+  }
+  void newCentre(uint32_t, const uint32_t* f) {
+    decToGlobal.push_back(level.centreOf.at(directedKey(decToGlobal[f[0]], decToGlobal[f[1]])));
   }
   bool fineEdge(uint32_t decA, uint32_t decB) const {
     const uint32_t a = fineId(decA), b = fineId(decB);
@@ -164,7 +175,7 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
     if (ok) {
       RangeEncoder rc(&conn);
       EncoderSymbols symbols{rc, current, w->decToGlobal, level, fineTopo, globalToFine,
-                             level.childOf.size() == edgeCount(topo)};
+                             level.childOf.size() == edgeCount(topo) && level.centreOf.empty()};
       ok = refine(current, topo, coarseVertices, refinementModels, symbols, &refined);
       ok = ok && sameMesh(refined.triangles, w->decToGlobal, globalToFine, fineLocal, fineTopo);
       rc.finish();
@@ -179,7 +190,7 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
       actual.insert(actual.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
     {
       RangeEncoder rc(&geom);
-      encodeLevelGeometry(rc, geometryModels, current, topo, refined.splitEdge, pos, actual, bits);
+      encodeLevelGeometry(rc, geometryModels, current, topo, refined, pos, actual, bits);
       rc.finish();
     }
     pos.insert(pos.end(), actual.begin(), actual.end());
@@ -239,13 +250,20 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     SimplifiedLevel simplified;
     simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()), &simplified);
     if (std::getenv("WAVEMESH_DEBUG"))
-      std::fprintf(stderr, "level: %zu vertices, %zu faces -> %zu removed\n", ids.size(), local.size() / 3, simplified.children.size());
-    if (!worthALevel(simplified.children.size(), ids.size())) break;
+      std::fprintf(stderr, "level: %zu vertices, %zu faces -> %zu removed (%zu centres)\n", ids.size(), local.size() / 3,
+                   simplified.children.size() + simplified.centres.size(), simplified.centres.size());
+    const size_t removed = simplified.children.size() + simplified.centres.size();
+    if (!worthALevel(removed, ids.size())) break;
     PyramidLevel level;
     level.fine = std::move(current);
     level.childOf.reserve(simplified.children.size());
     for (size_t k = 0; k < simplified.children.size(); ++k)
       level.childOf[pairKey(ids[simplified.parentA[k]], ids[simplified.parentB[k]])] = ids[simplified.children[k]];
+    for (size_t k = 0; k < simplified.centres.size(); ++k) {
+      const uint32_t* f = &simplified.centreFaces[3 * k];
+      for (int i = 0; i < 3; ++i)
+        level.centreOf[directedKey(ids[f[i]], ids[f[(i + 1) % 3]])] = ids[simplified.centres[k]];
+    }
     current.clear();
     for (uint32_t v : simplified.coarse) current.push_back(ids[v]);
     levels.push_back(std::move(level));

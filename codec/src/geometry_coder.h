@@ -10,6 +10,7 @@
 
 #include "entropy.h"
 #include "mesh_topology.h"
+#include "refinement.h"
 
 namespace wavemesh {
 
@@ -21,26 +22,29 @@ struct GeometryModels {
   SIntModel residual[3][kLengthBuckets];
 };
 
-// Predictions (3 per new vertex) for the vertices splitting `splitEdge` of the coarse mesh,
-// from `positions` (3 per vertex; the coarse vertices are read), clamped to the grid.
-void predictPositions(const std::vector<uint32_t>& coarse, const Topology& topo,
-                      const std::vector<int32_t>& splitEdge, const std::vector<int32_t>& positions,
-                      Predictor predictor, int bits, std::vector<int32_t>* predictions);
+// Predictions (3 per new vertex, in new-vertex order) for the vertices `level` adds to the
+// coarse mesh, from `positions` (3 per vertex; the coarse ones are read), clamped to the grid.
+// Edge vertices use `predictor`; face centres the centroid of their face.
+void predictPositions(const std::vector<uint32_t>& coarse, const Topology& topo, const RefinedLevel& level,
+                      const std::vector<int32_t>& positions, Predictor predictor, int bits,
+                      std::vector<int32_t>* predictions);
 
-// Context of the residuals of the vertex splitting half-edge h: the bit length of the edge.
-int lengthBucket(const std::vector<uint32_t>& coarse, const std::vector<int32_t>& positions, int32_t h);
+// Residual context of each new vertex: the bit length of its coarse edge (for a centre, of
+// its face's first edge).
+std::vector<uint8_t> lengthBuckets(const std::vector<uint32_t>& coarse, const RefinedLevel& level,
+                                   const std::vector<int32_t>& positions);
 
 // Encoder: picks the cheaper predictor, writes it and the residuals of `actual` (3 per new
 // vertex, in new-vertex order).
 void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const std::vector<uint32_t>& coarse,
-                         const Topology& topo, const std::vector<int32_t>& splitEdge,
+                         const Topology& topo, const RefinedLevel& level,
                          const std::vector<int32_t>& positions, const std::vector<int32_t>& actual,
                          int bits);
 
 // Decoder: reads the predictor and residuals and appends the new vertices to `positions`.
 // Returns false if a decoded coordinate falls outside the grid (corrupt stream).
 bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const std::vector<uint32_t>& coarse,
-                         const Topology& topo, const std::vector<int32_t>& splitEdge,
+                         const Topology& topo, const RefinedLevel& level,
                          std::vector<int32_t>* positions, int bits);
 
 }  // namespace wavemesh

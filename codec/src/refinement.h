@@ -8,14 +8,17 @@
 //      else is coded for connectivity then.
 //   2. otherwise one split bit per coarse edge, edges visited face by face (faces in order,
 //      edges v0v1, v1v2, v2v0), each edge at its first visit.
-//   3. one diagonal bit per coarse face with exactly two split edges, faces in order.
-//   4. edge flips: for each face with exactly one split edge (faces in order) that is not yet
+//   3. one centre bit per coarse face without split edge, faces in order: 1 if a new vertex
+//      splits the face 1:3 (sub-faces (v0, v1, c), (v1, v2, c), (v2, v0, c)).
+//   4. one diagonal bit per coarse face with exactly two split edges, faces in order.
+//   5. edge flips: for each face with exactly one split edge (faces in order) that is not yet
 //      part of a flip, its two unsplit edges are candidates when the face beyond is unsplit
 //      or has one split edge and is not part of a flip either. With a candidate, a flip bit;
 //      with two and a flip, a side bit (1: the edge v3 v1, 0: the edge v2 v3). A flipped
 //      edge (a, b) between fine faces (a, b, p) and (b, a, q) becomes (p, q): the faces
 //      become (a, q, p) and (q, b, p).
-// New vertices are numbered after the coarse ones in the order their edges are visited.
+// New vertices are numbered after the coarse ones: edge vertices in the order their edges are
+// visited, then face centres in face order.
 // Each coarse face is replaced in place by its sub-faces (1, 2, 3 or 4), faces in order.
 #pragma once
 
@@ -33,6 +36,7 @@ struct RefinementModels {
   static constexpr int kSplitContexts = 12;
   BitModel regular;
   BitModel split[kSplitContexts];
+  BitModel centre;
   BitModel diagonal;
   BitModel flip[2];  // context: one or two candidate edges
   BitModel side;
@@ -40,7 +44,8 @@ struct RefinementModels {
 
 struct RefinedLevel {
   std::vector<uint32_t> triangles;    // the finer mesh
-  std::vector<int32_t> splitEdge;     // per new vertex: the coarse half-edge it splits
+  std::vector<int32_t> splitEdge;     // per edge vertex: the coarse half-edge it splits
+  std::vector<uint32_t> centreFace;   // per centre vertex (numbered after the edge vertices)
   bool regular = false;
 };
 
@@ -50,7 +55,9 @@ struct RefinedLevel {
 // Symbols must provide:
 //   int regular(BitModel&)                 -- the regular flag
 //   int split(BitModel&, uint32_t a, uint32_t b)  -- is coarse edge (a, b) split?
-//   void newVertex(uint32_t id, int32_t halfEdge) -- a new vertex was numbered
+//   void newVertex(uint32_t id, int32_t halfEdge) -- a new edge vertex was numbered
+//   int centre(BitModel&, const uint32_t* face)  -- does this unsplit face get a centre?
+//   void newCentre(uint32_t id, const uint32_t* face) -- a new centre vertex was numbered
 //   int diagonal(BitModel&, uint32_t v1, uint32_t v2, uint32_t m13, uint32_t m23)
 //                                          -- 0: quad diagonal v2-m13, 1: v1-m23
 //   int flip(BitModel&, const uint32_t* edges, int count) -- is one of the `count`
@@ -63,6 +70,7 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   std::vector<int32_t> mid(halfEdges, -1);  // new vertex on each half-edge's edge, or -1
   out->triangles.clear();
   out->splitEdge.clear();
+  out->centreFace.clear();
   out->regular = symbols.regular(models.regular) != 0;
 
   uint32_t next = vertexCount;
@@ -100,8 +108,21 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     }
   }
 
-  auto emit = [&](uint32_t a, uint32_t b, uint32_t c) { out->triangles.insert(out->triangles.end(), {a, b, c}); };
   const size_t faceCount = halfEdges / 3;
+  std::vector<int32_t> centre(faceCount, -1);
+  if (!out->regular) {
+    for (size_t f = 0; f < faceCount; ++f) {
+      if (mid[3 * f] >= 0 || mid[3 * f + 1] >= 0 || mid[3 * f + 2] >= 0) continue;
+      if (!symbols.centre(models.centre, &coarse[3 * f])) continue;
+      if (next >= kMaxVertices) return false;
+      centre[f] = static_cast<int32_t>(next);
+      out->centreFace.push_back(static_cast<uint32_t>(f));
+      symbols.newCentre(next, &coarse[3 * f]);
+      ++next;
+    }
+  }
+
+  auto emit = [&](uint32_t a, uint32_t b, uint32_t c) { out->triangles.insert(out->triangles.end(), {a, b, c}); };
   std::vector<uint32_t> firstSub(faceCount);  // first fine face of each coarse face
   std::vector<uint8_t> splitCount(faceCount);
   for (size_t f = 0; f < halfEdges; f += 3) {
@@ -111,7 +132,12 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     const int32_t m[3] = {mid[f], mid[f + 1], mid[f + 2]};  // m[i] on edge v[i] v[i+1]
     const int splits = (m[0] >= 0) + (m[1] >= 0) + (m[2] >= 0);
     if (out->triangles.size() / 3 + 4 > kMaxTriangles) return false;
-    if (splits == 0) {
+    if (splits == 0 && centre[f / 3] >= 0) {
+      const uint32_t c = static_cast<uint32_t>(centre[f / 3]);
+      emit(v[0], v[1], c);
+      emit(v[1], v[2], c);
+      emit(v[2], v[0], c);
+    } else if (splits == 0) {
       emit(v[0], v[1], v[2]);
     } else if (splits == 3) {
       const uint32_t m01 = m[0], m12 = m[1], m20 = m[2];
@@ -141,6 +167,7 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
 
   // Edge flips.
   std::vector<uint8_t> involved(faceCount, 0);
+  for (size_t f = 0; f < faceCount; ++f) involved[f] = centre[f] >= 0;  // a split face never flips
   auto candidate = [&](int32_t h) {  // coarse half-edge h of a 1:2 face: may it flip?
     const int32_t t = topo.twin[h];
     if (t < 0) return false;

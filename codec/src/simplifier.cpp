@@ -1,5 +1,7 @@
 #include "simplifier.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -7,6 +9,8 @@ namespace wavemesh {
 namespace {
 
 enum VertexState : uint8_t { kFree = 0, kParent = 1, kChild = 2 };
+// Parent id of a child that is the centre of a 1:3 split rather than on an edge.
+constexpr uint32_t kCentre = UINT32_MAX;
 
 inline uint64_t pairKey(uint32_t a, uint32_t b) {
   return a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
@@ -45,8 +49,20 @@ class Simplifier {
         if (cover_[f] < 0 && trySeed(f, pass == 0)) growRegular();
       }
     }
+    removeValenceThree();
     growIrregular();
     repair();
+    if (std::getenv("WAVEMESH_DEBUG")) {
+      int hist[16] = {0}, kept[16] = {0};
+      for (uint32_t v = 0; v < n_; ++v) {
+        const uint32_t val = std::min<uint32_t>(topo_.valence[v], 15);
+        hist[val]++;
+        if (state_[v] != kChild) kept[val]++;
+      }
+      std::fprintf(stderr, "  valence:kept/all");
+      for (int i = 2; i < 16; ++i) if (hist[i]) std::fprintf(stderr, " %d:%d/%d", i, kept[i], hist[i]);
+      std::fprintf(stderr, "\n");
+    }
     output(out);
   }
 
@@ -64,6 +80,7 @@ class Simplifier {
   // --- merge validation and application -------------------------------------------------
   bool validChild(const ChildSpec& c, const uint32_t* faces, int nf) const {
     const uint32_t v = c.vertex;
+    if (c.p1 == kCentre) return state_[v] == kFree && nf == 3 && topo_.valence[v] == 3 && !topo_.onBoundary(v);
     if (state_[v] == kParent || c.p1 == c.p2 || v == c.p1 || v == c.p2) return false;
     int used = 0;
     for (int i = 0; i < nf; ++i) {
@@ -111,7 +128,7 @@ class Simplifier {
     for (int i = 0; i < nc; ++i) {
       for (int k = 0; k < 3; ++k)
         if (ch[i].vertex == cv[k] || (second && ch[i].vertex == second[k])) return false;
-      if (diagonals_.count(pairKey(ch[i].p1, ch[i].p2))) return false;
+      if (ch[i].p1 != kCentre && diagonals_.count(pairKey(ch[i].p1, ch[i].p2))) return false;
       for (int j = 0; j < i; ++j)
         if (ch[i].vertex == ch[j].vertex || pairKey(ch[i].p1, ch[i].p2) == pairKey(ch[j].p1, ch[j].p2)) return false;
       if (!validChild(ch[i], faces, nf)) return false;
@@ -142,12 +159,12 @@ class Simplifier {
       state_[v] = kChild;
       parentA_[v] = ch[i].p1;
       parentB_[v] = ch[i].p2;
-      pairChild_[pairKey(ch[i].p1, ch[i].p2)] = v;
+      if (ch[i].p1 != kCentre) pairChild_[pairKey(ch[i].p1, ch[i].p2)] = v;
     }
     // Look-ahead: every unfinished child around the faces just covered must keep a way to
     // finish (the merge may have taken a face, a vertex or an edge it needed).
     bool ok = true;
-    if (!repairing_) {
+    if (!repairing_ && lookAhead_) {
       uint32_t around[12];
       int nAround = 0;
       for (int i = 0; i < nf; ++i)
@@ -177,7 +194,8 @@ class Simplifier {
         for (int k = 0; k < 3; ++k) ++remaining_[tri_[3 * faces[i] + k]];
       }
       for (int i = 0; i < nChanged; ++i) {
-        if (state_[changed[i]] == kChild) pairChild_.erase(pairKey(parentA_[changed[i]], parentB_[changed[i]]));
+        if (state_[changed[i]] == kChild && parentA_[changed[i]] != kCentre)
+          pairChild_.erase(pairKey(parentA_[changed[i]], parentB_[changed[i]]));
         state_[changed[i]] = oldState[i];
       }
       return false;
@@ -428,6 +446,23 @@ class Simplifier {
     return merge(cv, nullptr, 0, &f1, 1);
   }
 
+  // A vertex with three faces can never split an edge (it needs two faces on each side);
+  // it is removed as the centre of a 1:3 split of the coarse triangle of its neighbours.
+  void removeValenceThree() {
+    for (uint32_t v = 0; v < n_; ++v) {
+      if (state_[v] != kFree || topo_.valence[v] != 3 || topo_.onBoundary(v)) continue;
+      const int32_t h0 = topo_.vertexEdge[v], h1 = topo_.rotate(h0), h2 = topo_.rotate(h1);
+      if (!open(h0) || !open(h1) || !open(h2)) continue;
+      // The faces around v are (v, a, b), (v, b, c), (v, c, a): face(h0) holds a -> to(h1).
+      const uint32_t a = to(h0), b = to(h1), c = to(h2);
+      const uint32_t cv[3] = {a, b, c};
+      if (state_[a] == kChild || state_[b] == kChild || state_[c] == kChild) continue;
+      const uint32_t faces[3] = {face(h0), face(h1), face(h2)};
+      const ChildSpec centre = {v, kCentre, kCentre};
+      merge(cv, &centre, 1, faces, 3);
+    }
+  }
+
   // --- growth ---------------------------------------------------------------------------
   void growRegular() {
     while (regularHead_ < regular_.size()) {
@@ -540,10 +575,18 @@ class Simplifier {
     out->children.clear();
     out->parentA.clear();
     out->parentB.clear();
-    for (const Coarse& c : coarse_)
-      if (c.alive) out->coarse.insert(out->coarse.end(), c.v, c.v + 3 * c.nt);
+    out->centres.clear();
+    out->centreFaces.clear();
+    for (const Coarse& c : coarse_) {
+      if (!c.alive) continue;
+      out->coarse.insert(out->coarse.end(), c.v, c.v + 3 * c.nt);
+      if (c.nc == 1 && parentA_[c.children[0]] == kCentre) {
+        out->centres.push_back(c.children[0]);
+        out->centreFaces.insert(out->centreFaces.end(), c.v, c.v + 3);
+      }
+    }
     for (uint32_t v = 0; v < n_; ++v) {
-      if (state_[v] != kChild) continue;
+      if (state_[v] != kChild || parentA_[v] == kCentre) continue;
       out->children.push_back(v);
       out->parentA.push_back(parentA_[v]);
       out->parentB.push_back(parentB_[v]);
@@ -575,6 +618,7 @@ class Simplifier {
   std::unordered_set<uint64_t> diagonals_;            // coarse edges flipped by the refinement
   bool dryRun_ = false;     // merge() only validates
   bool repairing_ = false;  // merge() skips the look-ahead
+  bool lookAhead_ = std::getenv("WM_NOLA") == nullptr;
   std::vector<Gate> regular_, split_, general_;  // 4:1 candidates, other split edges, the rest
   size_t regularHead_ = 0, splitHead_ = 0, generalHead_ = 0;
 };

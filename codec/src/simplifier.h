@@ -23,6 +23,8 @@ struct SimplifiedLevel {
   std::vector<uint32_t> children;  // removed vertices
   std::vector<uint32_t> parentA;   // per child: the endpoints of the coarse edge it splits
   std::vector<uint32_t> parentB;
+  std::vector<uint32_t> centres;      // removed vertices that are centres of 1:3 splits
+  std::vector<uint32_t> centreFaces;  // per centre: its coarse triangle (3 ids)
 };
 
 // `fine` must be a valid oriented manifold (topo built from it with `vertexCount` vertices).

@@ -67,9 +67,9 @@ Status parseHeader(const uint8_t* data, size_t size, StreamHeader* h, size_t* he
     if (bytes == 0 || bytes > (uint64_t{1} << 40)) return corrupt("level " + std::to_string(k) + " chunk size");
     if (k > 0) {
       const LevelEntry& p = h->levels[k - 1];
-      // A refinement splits edges of the coarser level: at most 3 new vertices and 3 new
-      // triangles per coarse triangle, and it never removes anything.
-      if (v <= p.vertices || t < p.triangles || v - p.vertices > 3ull * p.triangles || t > 4ull * p.triangles)
+      // A refinement splits edges and faces of the coarser level: at most 4 new vertices and
+      // 3 new triangles per coarse triangle, and it never removes anything.
+      if (v <= p.vertices || t < p.triangles || v - p.vertices > 4ull * p.triangles || t > 4ull * p.triangles)
         return corrupt("level " + std::to_string(k) + " counts do not follow from level " + std::to_string(k - 1));
     }
     h->levels[k] = {bytes, static_cast<uint32_t>(v), static_cast<uint32_t>(t)};
