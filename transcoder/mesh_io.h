@@ -3,6 +3,7 @@
 // polygons are split into triangle fans, and vertices keep their file order.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "wavemesh/wavemesh.h"
@@ -21,5 +22,31 @@ bool readMesh(const std::string& path, wavemesh::Mesh* mesh, std::string* error)
 // so a failed write never leaves a half-written file. On failure returns false and sets
 // `error`.
 bool writeMesh(const std::string& path, const wavemesh::Mesh& mesh, std::string* error);
+
+// ---- Additions beyond the original interface ---------------------------------------------
+
+// What readMesh saw in the file besides the mesh itself.
+struct ReadReport {
+  std::string format;   // "OBJ", "OFF", "PLY ascii", "PLY binary_little_endian",
+                        // "PLY binary_big_endian", "STL binary" or "STL ascii"
+  size_t faces = 0;     // faces in the file, a polygon counting once (STL: facets)
+  size_t polygons = 0;  // faces with more than 3 vertices, split into triangle fans
+  size_t welded = 0;    // STL only: corners merged into an earlier identical position
+};
+
+// readMesh that also fills `report` (may be null). On failure `mesh` is left empty.
+bool readMesh(const std::string& path, wavemesh::Mesh* mesh, std::string* error,
+              ReadReport* report);
+
+// Whether the extension of `path` names a format readMesh / writeMesh handles.
+bool canReadMesh(const std::string& path);
+bool canWriteMesh(const std::string& path);
+
+// Reads a whole file into `data`. On failure returns false and sets `error` (naming the file).
+bool readFile(const std::string& path, std::string* data, std::string* error);
+
+// Writes `size` bytes to `path` through a temporary file beside it (`path` + ".tmp-XXXXXXXX")
+// that is renamed over `path` at the end and removed on any failure.
+bool writeFileAtomic(const std::string& path, const void* data, size_t size, std::string* error);
 
 }  // namespace meshio

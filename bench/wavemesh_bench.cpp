@@ -1,0 +1,1211 @@
+// wavemesh-bench: compares Wavemesh with Draco (compression levels 7 and 10) on the same
+// meshes, in one process, at the same number of quantization bits, and checks that Wavemesh
+// is lossless on the quantization grid. With --generated-1m it also measures how encoding
+// time and memory scale from 50k to 1M vertices on generated meshes.
+//
+//   wavemesh-bench [--bits N] [--runs R] [--json OUT.json] [--markdown OUT.md]
+//                  [--generated-1m] FILES...
+//
+// Tables go to stdout, progress to stderr. Exit status: 0 when every mesh was read, encoded
+// and decoded losslessly; 1 otherwise; 2 on a usage error.
+#include <fcntl.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "draco/compression/decode.h"
+#include "draco/compression/encode.h"
+#include "draco/mesh/mesh.h"
+#include "mesh_io.h"
+#include "sphere_mesh.h"
+#include "wavemesh/wavemesh.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* kChildFlag = "--internal-scaling-child";
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double ratio(double a, double b) {
+  return (std::isfinite(a) && std::isfinite(b) && b > 0) ? a / b : kNaN;
+}
+
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* fmt, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+// Fixed-point with `digits` decimals, "-" for a missing figure.
+std::string fixed(double x, int digits) {
+  if (!std::isfinite(x)) return "-";
+  return format("%.*f", digits, x);
+}
+
+// Milliseconds with about three significant digits.
+std::string millis(double ms) {
+  if (!std::isfinite(ms)) return "-";
+  return fixed(ms, ms < 10 ? 3 : ms < 1000 ? 2 : 1);
+}
+
+void progress(const std::string& message) { std::fprintf(stderr, "wavemesh-bench: %s\n", message.c_str()); }
+
+// ---------------------------------------------------------------------------------------------
+// Peak memory
+
+// A "VmXXX:  N kB" line of /proc/self/status, in bytes; 0 when unavailable.
+uint64_t procStatusBytes(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const size_t key_len = std::strlen(key);
+  while (std::getline(in, line)) {
+    if (line.compare(0, key_len, key) == 0 && line.size() > key_len && line[key_len] == ':') {
+      return std::strtoull(line.c_str() + key_len + 1, nullptr, 10) * 1024;
+    }
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Input meshes
+
+// The triangles of a mesh over its referenced vertices only, renumbered in file order.
+struct CompactMesh {
+  std::vector<float> positions;   // 3 per vertex
+  std::vector<uint32_t> indices;  // 3 per triangle
+  size_t vertexCount() const { return positions.size() / 3; }
+  size_t triangleCount() const { return indices.size() / 3; }
+};
+
+CompactMesh compact(const wavemesh::Mesh& mesh) {
+  const uint32_t kUnused = std::numeric_limits<uint32_t>::max();
+  std::vector<uint32_t> remap(mesh.vertexCount(), kUnused);
+  CompactMesh out;
+  out.indices.reserve(mesh.indices.size());
+  uint32_t next = 0;
+  for (uint32_t v : mesh.indices) {
+    if (remap[v] == kUnused) {
+      remap[v] = next++;
+      out.positions.insert(out.positions.end(), mesh.positions.begin() + 3 * size_t{v},
+                           mesh.positions.begin() + 3 * size_t{v} + 3);
+    }
+    out.indices.push_back(remap[v]);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lossless check, independent of the codec's own bookkeeping
+
+// Quantizes on Draco's grid: origin at the bounding-box minimum, one scale for all axes
+// from the largest extent, q = floor((x - min) * ((2^bits - 1) / range) + 0.5).
+std::vector<uint32_t> quantize(const CompactMesh& mesh, int bits) {
+  const size_t n = mesh.vertexCount();
+  std::vector<uint32_t> q(3 * n, 0);
+  if (n == 0) return q;
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = mesh.positions[a];
+  for (size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const double x = mesh.positions[3 * i + a];
+      lo[a] = std::min(lo[a], x);
+      hi[a] = std::max(hi[a], x);
+    }
+  }
+  const double range = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  if (!(range > 0)) return q;
+  const double scale = static_cast<double>((uint64_t{1} << bits) - 1) / range;
+  for (size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const double x = mesh.positions[3 * i + a];
+      q[3 * i + a] = static_cast<uint32_t>(std::floor((x - lo[a]) * scale + 0.5));
+    }
+  }
+  return q;
+}
+
+using TriangleKey = std::array<uint32_t, 9>;
+
+// The triangle as its three grid positions, rotated to the lexicographically smallest of its
+// three rotations (orientation kept).
+TriangleKey triangleKey(const uint32_t* grid, uint32_t a, uint32_t b, uint32_t c) {
+  const uint32_t corners[3] = {a, b, c};
+  TriangleKey best{};
+  for (int r = 0; r < 3; ++r) {
+    TriangleKey key;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = corners[(r + k) % 3];
+      for (int axis = 0; axis < 3; ++axis) key[3 * k + axis] = grid[3 * size_t{v} + axis];
+    }
+    if (r == 0 || key < best) best = key;
+  }
+  return best;
+}
+
+// Whether `decoded` holds the input's triangles on the grid, as a multiset, and as many
+// vertices as the input references. `why` receives the first difference found.
+bool checkLossless(const CompactMesh& input, int bits, const wavemesh::DecodedMesh& decoded,
+                   std::string* why) {
+  const size_t dv = decoded.mesh.vertexCount();
+  if (decoded.grid_positions.size() != 3 * dv) {
+    *why = format("decoded mesh has %zu grid coordinates for %zu vertices",
+                  decoded.grid_positions.size(), dv);
+    return false;
+  }
+  if (dv != input.vertexCount()) {
+    *why = format("decoded %zu vertices, input references %zu", dv, input.vertexCount());
+    return false;
+  }
+  if (decoded.mesh.triangleCount() != input.triangleCount() ||
+      decoded.mesh.indices.size() % 3 != 0) {
+    *why = format("decoded %zu triangles, input has %zu", decoded.mesh.triangleCount(),
+                  input.triangleCount());
+    return false;
+  }
+  for (uint32_t v : decoded.mesh.indices) {
+    if (v >= dv) {
+      *why = format("decoded index %u out of range (%zu vertices)", v, dv);
+      return false;
+    }
+  }
+  const std::vector<uint32_t> grid = quantize(input, bits);
+  const size_t t = input.triangleCount();
+  std::vector<TriangleKey> expected(t), got(t);
+  for (size_t i = 0; i < t; ++i) {
+    const uint32_t* in = &input.indices[3 * i];
+    const uint32_t* out = &decoded.mesh.indices[3 * i];
+    expected[i] = triangleKey(grid.data(), in[0], in[1], in[2]);
+    got[i] = triangleKey(decoded.grid_positions.data(), out[0], out[1], out[2]);
+  }
+  std::sort(expected.begin(), expected.end());
+  std::sort(got.begin(), got.end());
+  const auto mismatch = std::mismatch(expected.begin(), expected.end(), got.begin());
+  if (mismatch.first != expected.end()) {
+    const TriangleKey& e = *mismatch.first;
+    *why = format("triangle multisets differ (first: expected (%u %u %u)(%u %u %u)(%u %u %u))",
+                  e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8]);
+    return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Draco
+
+std::unique_ptr<draco::Mesh> toDraco(const CompactMesh& mesh) {
+  auto out = std::make_unique<draco::Mesh>();
+  const size_t n = mesh.vertexCount();
+  out->set_num_points(static_cast<uint32_t>(n));
+  draco::GeometryAttribute position;
+  position.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false,
+                sizeof(float) * 3, 0);
+  const int id = out->AddAttribute(position, true, static_cast<uint32_t>(n));
+  draco::PointAttribute* attribute = out->attribute(id);
+  for (size_t i = 0; i < n; ++i) {
+    attribute->SetAttributeValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)),
+                                 &mesh.positions[3 * i]);
+  }
+  const size_t t = mesh.triangleCount();
+  out->SetNumFaces(t);
+  for (size_t i = 0; i < t; ++i) {
+    const uint32_t* f = &mesh.indices[3 * i];
+    out->SetFace(draco::FaceIndex(static_cast<uint32_t>(i)),
+                 {{draco::PointIndex(f[0]), draco::PointIndex(f[1]), draco::PointIndex(f[2])}});
+  }
+  return out;
+}
+
+struct DracoFigures {
+  bool ok = false;
+  std::string error;
+  uint64_t bytes = 0;
+  double bpv = kNaN;
+  double encode_ms = kNaN;
+  double decode_ms = kNaN;
+  uint64_t decoded_faces = 0;
+};
+
+DracoFigures runDraco(const draco::Mesh& mesh, size_t vertices, int bits, int level, int runs) {
+  DracoFigures f;
+  std::vector<char> stream;
+  std::vector<double> times;
+  for (int r = 0; r < runs; ++r) {
+    draco::Encoder encoder;
+    encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, bits);
+    encoder.SetSpeedOptions(10 - level, 10 - level);
+    draco::EncoderBuffer buffer;
+    const Clock::time_point start = Clock::now();
+    const draco::Status status = encoder.EncodeMeshToBuffer(mesh, &buffer);
+    times.push_back(msSince(start));
+    if (!status.ok()) {
+      f.error = "draco encode: " + status.error_msg_string();
+      return f;
+    }
+    if (r + 1 == runs) stream.assign(buffer.data(), buffer.data() + buffer.size());
+  }
+  f.encode_ms = median(times);
+  f.bytes = stream.size();
+  f.bpv = vertices ? 8.0 * static_cast<double>(f.bytes) / static_cast<double>(vertices) : kNaN;
+  times.clear();
+  for (int r = 0; r < runs; ++r) {
+    draco::DecoderBuffer buffer;
+    buffer.Init(stream.data(), stream.size());
+    draco::Decoder decoder;
+    const Clock::time_point start = Clock::now();
+    auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+    times.push_back(msSince(start));
+    if (!decoded.ok()) {
+      f.error = "draco decode: " + decoded.status().error_msg_string();
+      return f;
+    }
+    f.decoded_faces = decoded.value()->num_faces();
+  }
+  f.decode_ms = median(times);
+  f.ok = true;
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One corpus mesh
+
+struct MeshRow {
+  std::string name;
+  std::string path;
+  bool read_ok = false;
+  std::string error;  // first failure (read, encode, decode, lossless), empty when all is well
+  uint64_t vertices = 0;
+  uint64_t triangles = 0;
+
+  bool wm_ok = false;  // encoded and decoded
+  int levels = 0;
+  uint64_t base_vertices = 0;
+  uint64_t wm_bytes = 0;
+  double wm_bpv = kNaN, conn_bpv = kNaN, geom_bpv = kNaN;
+  double wm_encode_ms = kNaN, wm_decode_ms = kNaN;
+  bool lossless = false;
+
+  DracoFigures cl7, cl10;
+  double size_ratio = kNaN, encode_ratio = kNaN, decode_ratio = kNaN;
+};
+
+void fail(MeshRow* row, const std::string& message) {
+  if (row->error.empty()) row->error = message;
+  progress(row->name + ": " + message);
+}
+
+MeshRow benchMesh(const std::string& path, int bits, int runs) {
+  MeshRow row;
+  row.path = path;
+  row.name = fs::path(path).filename().string();
+  progress("reading " + path);
+  wavemesh::Mesh mesh;
+  std::string error;
+  if (!meshio::readMesh(path, &mesh, &error)) {
+    fail(&row, "read: " + error);
+    return row;
+  }
+  row.read_ok = true;
+  const CompactMesh input = compact(mesh);
+  row.vertices = input.vertexCount();
+  row.triangles = input.triangleCount();
+  const double v = static_cast<double>(row.vertices);
+  progress(format("%s: %llu vertices, %llu triangles", row.name.c_str(),
+                  static_cast<unsigned long long>(row.vertices),
+                  static_cast<unsigned long long>(row.triangles)));
+
+  // Wavemesh.
+  wavemesh::EncodeOptions options;
+  options.position_bits = bits;
+  std::vector<uint8_t> stream;
+  wavemesh::StreamInfo info;
+  std::vector<double> times;
+  bool encoded = true;
+  for (int r = 0; r < runs && encoded; ++r) {
+    std::vector<uint8_t> out;
+    wavemesh::StreamInfo run_info;
+    const Clock::time_point start = Clock::now();
+    const wavemesh::Status status = wavemesh::encode(mesh, options, &out, &run_info);
+    times.push_back(msSince(start));
+    if (!status.ok()) {
+      fail(&row, "wavemesh encode: " + status.message);
+      encoded = false;
+    } else if (r + 1 == runs) {
+      stream = std::move(out);
+      info = std::move(run_info);
+    }
+  }
+  if (encoded) {
+    row.wm_encode_ms = median(times);
+    row.levels = static_cast<int>(info.levels.size());
+    row.base_vertices = info.levels.empty() ? 0 : info.levels[0].vertices;
+    row.wm_bytes = info.bytes;
+    uint64_t conn_bits = 0, geom_bits = 0;
+    for (const wavemesh::LevelInfo& level : info.levels) {
+      conn_bits += level.connectivity_bits;
+      geom_bits += level.geometry_bits;
+    }
+    if (v > 0) {
+      row.wm_bpv = 8.0 * static_cast<double>(row.wm_bytes) / v;
+      row.conn_bpv = static_cast<double>(conn_bits) / v;
+      row.geom_bpv = static_cast<double>(geom_bits) / v;
+    }
+    if (info.bytes != stream.size()) {
+      progress(format("%s: warning: StreamInfo.bytes = %llu but the stream has %zu bytes",
+                      row.name.c_str(), static_cast<unsigned long long>(info.bytes),
+                      stream.size()));
+    }
+
+    times.clear();
+    wavemesh::DecodedMesh decoded;
+    bool ok = true;
+    for (int r = 0; r < runs && ok; ++r) {
+      wavemesh::DecodedMesh out;
+      const Clock::time_point start = Clock::now();
+      const wavemesh::Status status = wavemesh::decode(stream.data(), stream.size(), &out);
+      times.push_back(msSince(start));
+      if (!status.ok()) {
+        fail(&row, "wavemesh decode: " + status.message);
+        ok = false;
+      } else if (r + 1 == runs) {
+        decoded = std::move(out);
+      }
+    }
+    if (ok) {
+      row.wm_ok = true;
+      row.wm_decode_ms = median(times);
+      std::string why;
+      row.lossless = checkLossless(input, bits, decoded, &why);
+      if (!row.lossless) fail(&row, "not lossless: " + why);
+    }
+  }
+
+  // Draco (which crashes on non-finite coordinates: those meshes are skipped).
+  const bool finite = std::all_of(input.positions.begin(), input.positions.end(),
+                                  [](float x) { return std::isfinite(x); });
+  const std::unique_ptr<draco::Mesh> draco_mesh = finite ? toDraco(input) : nullptr;
+  for (int level : {7, 10}) {
+    progress(format("%s: draco cl%d", row.name.c_str(), level));
+    DracoFigures f;
+    if (!draco_mesh) {
+      f.error = "draco skipped: non-finite coordinates";
+    } else {
+      f = runDraco(*draco_mesh, row.vertices, bits, level, runs);
+    }
+    if (!f.ok) {
+      progress(row.name + ": " + f.error);
+    } else if (f.decoded_faces != row.triangles) {
+      progress(format("%s: note: draco cl%d decodes %llu of the %llu triangles", row.name.c_str(),
+                      level, static_cast<unsigned long long>(f.decoded_faces),
+                      static_cast<unsigned long long>(row.triangles)));
+    }
+    (level == 7 ? row.cl7 : row.cl10) = std::move(f);
+  }
+  if (row.wm_ok && row.cl10.ok) {
+    row.size_ratio = ratio(static_cast<double>(row.wm_bytes), static_cast<double>(row.cl10.bytes));
+    row.encode_ratio = ratio(row.wm_encode_ms, row.cl10.encode_ms);
+    row.decode_ratio = ratio(row.wm_decode_ms, row.cl10.decode_ms);
+  }
+  return row;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scaling test on generated meshes
+
+struct ScalingRow {
+  std::string name;
+  uint32_t target_vertices = 0;
+  bool ok = false;
+  std::string error;
+  uint64_t vertices = 0;
+  uint64_t triangles = 0;
+  int levels = 0;
+  uint64_t bytes = 0;
+  double bpv = kNaN;
+  double encode_ms = kNaN;
+  double encode_us_per_vertex = kNaN;
+  double decode_ms = kNaN;
+  uint64_t hwm_before = 0;  // child's peak RSS just before the encode, bytes
+  uint64_t hwm_after = 0;   // child's peak RSS just after the encode, bytes
+  double encode_peak_bytes_per_vertex = kNaN;
+  bool lossless = false;
+};
+
+constexpr char kMeshFileMagic[8] = {'W', 'M', 'B', 'M', 'E', 'S', 'H', '1'};
+
+bool writeRawMesh(const std::string& path, const wavemesh::Mesh& mesh) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  const uint64_t counts[2] = {mesh.positions.size(), mesh.indices.size()};
+  out.write(kMeshFileMagic, sizeof kMeshFileMagic);
+  out.write(reinterpret_cast<const char*>(counts), sizeof counts);
+  out.write(reinterpret_cast<const char*>(mesh.positions.data()),
+            static_cast<std::streamsize>(mesh.positions.size() * sizeof(float)));
+  out.write(reinterpret_cast<const char*>(mesh.indices.data()),
+            static_cast<std::streamsize>(mesh.indices.size() * sizeof(uint32_t)));
+  out.close();
+  return static_cast<bool>(out);
+}
+
+bool readRawMesh(const std::string& path, wavemesh::Mesh* mesh) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[sizeof kMeshFileMagic];
+  uint64_t counts[2];
+  if (!in.read(magic, sizeof magic) || std::memcmp(magic, kMeshFileMagic, sizeof magic) != 0 ||
+      !in.read(reinterpret_cast<char*>(counts), sizeof counts)) {
+    return false;
+  }
+  mesh->positions.resize(counts[0]);
+  mesh->indices.resize(counts[1]);
+  in.read(reinterpret_cast<char*>(mesh->positions.data()),
+          static_cast<std::streamsize>(counts[0] * sizeof(float)));
+  in.read(reinterpret_cast<char*>(mesh->indices.data()),
+          static_cast<std::streamsize>(counts[1] * sizeof(uint32_t)));
+  return static_cast<bool>(in);
+}
+
+// Hidden mode: `wavemesh-bench --internal-scaling-child MESHFILE BITS`. A fresh process (the
+// bench re-executed), so that its peak RSS before the encode is the mesh and nothing else.
+// Encodes once, decodes once, checks, and prints one line of key=value figures to stdout.
+int runScalingChild(const std::string& mesh_file, int bits) {
+  wavemesh::Mesh mesh;
+  if (!readRawMesh(mesh_file, &mesh)) {
+    std::printf("error cannot read %s\n", mesh_file.c_str());
+    return 1;
+  }
+  wavemesh::EncodeOptions options;
+  options.position_bits = bits;
+  std::vector<uint8_t> stream;
+  wavemesh::StreamInfo info;
+
+  const uint64_t hwm_before = procStatusBytes("VmHWM");
+  const Clock::time_point encode_start = Clock::now();
+  const wavemesh::Status encoded = wavemesh::encode(mesh, options, &stream, &info);
+  const double encode_ms = msSince(encode_start);
+  const uint64_t hwm_after = procStatusBytes("VmHWM");
+  if (!encoded.ok()) {
+    std::printf("error wavemesh encode: %s\n", encoded.message.c_str());
+    return 1;
+  }
+
+  wavemesh::DecodedMesh decoded;
+  const Clock::time_point decode_start = Clock::now();
+  const wavemesh::Status status = wavemesh::decode(stream.data(), stream.size(), &decoded);
+  const double decode_ms = msSince(decode_start);
+  if (!status.ok()) {
+    std::printf("error wavemesh decode: %s\n", status.message.c_str());
+    return 1;
+  }
+  const CompactMesh input = compact(mesh);
+  std::string why;
+  const bool lossless = checkLossless(input, bits, decoded, &why);
+  if (!lossless) std::fprintf(stderr, "wavemesh-bench: generated mesh not lossless: %s\n", why.c_str());
+  std::printf("ok vertices=%zu triangles=%zu levels=%zu bytes=%zu encode_ms=%.6f decode_ms=%.6f "
+              "hwm_before=%llu hwm_after=%llu lossless=%d\n",
+              input.vertexCount(), input.triangleCount(), info.levels.size(), stream.size(),
+              encode_ms, decode_ms, static_cast<unsigned long long>(hwm_before),
+              static_cast<unsigned long long>(hwm_after), lossless ? 1 : 0);
+  return 0;
+}
+
+std::string selfExecutable() {
+  std::vector<char> buf(4096);
+  const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  if (n <= 0) return {};
+  return std::string(buf.data(), static_cast<size_t>(n));
+}
+
+// Runs the child mode in a new process and returns what it printed on stdout.
+bool runChild(const std::string& exe, const std::string& mesh_file, int bits, std::string* output,
+              std::string* error) {
+  int fds[2];
+  if (pipe(fds) != 0) {
+    *error = std::string("pipe: ") + std::strerror(errno);
+    return false;
+  }
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    *error = std::string("fork: ") + std::strerror(errno);
+    close(fds[0]);
+    close(fds[1]);
+    return false;
+  }
+  if (pid == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    const std::string bits_arg = std::to_string(bits);
+    execl(exe.c_str(), exe.c_str(), kChildFlag, mesh_file.c_str(), bits_arg.c_str(),
+          static_cast<char*>(nullptr));
+    std::fprintf(stderr, "wavemesh-bench: exec %s: %s\n", exe.c_str(), std::strerror(errno));
+    _exit(127);
+  }
+  close(fds[1]);
+  char buf[4096];
+  ssize_t n;
+  while ((n = read(fds[0], buf, sizeof buf)) != 0) {
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    output->append(buf, static_cast<size_t>(n));
+  }
+  close(fds[0]);
+  int wstatus = 0;
+  while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0) {
+    *error = WIFSIGNALED(wstatus) ? format("child killed by signal %d", WTERMSIG(wstatus))
+                                  : format("child exited with status %d", WEXITSTATUS(wstatus));
+    if (output->compare(0, 6, "error ") == 0) {
+      *error += ": " + output->substr(6, output->find('\n') - 6);
+    }
+    return false;
+  }
+  return true;
+}
+
+ScalingRow scalingCase(const std::string& name, uint32_t vertices, uint64_t seed, int bits,
+                       const std::string& exe) {
+  ScalingRow row;
+  row.name = name;
+  row.target_vertices = vertices;
+  progress(format("generating %s (%u vertices)", name.c_str(), vertices));
+  std::string mesh_file;
+  {
+    wmbench::SphereMeshStats stats;
+    const Clock::time_point start = Clock::now();
+    const wavemesh::Mesh mesh = wmbench::generateSphereMesh(vertices, seed, &stats);
+    progress(format("%s: %u vertices, %u triangles, valence %u..%u, %llu flips, %.0f ms",
+                    name.c_str(), stats.vertices, stats.triangles, stats.min_valence,
+                    stats.max_valence, static_cast<unsigned long long>(stats.flips),
+                    msSince(start)));
+    std::error_code ec;
+    fs::path dir = fs::temp_directory_path(ec);
+    if (ec) dir = "/tmp";
+    std::string tmpl = (dir / "wavemesh-bench-XXXXXX").string();
+    const int fd = mkstemp(tmpl.data());
+    if (fd < 0) {
+      row.error = std::string("mkstemp: ") + std::strerror(errno);
+      return row;
+    }
+    close(fd);
+    mesh_file = tmpl;
+    if (!writeRawMesh(mesh_file, mesh)) {
+      row.error = "cannot write " + mesh_file;
+      std::remove(mesh_file.c_str());
+      return row;
+    }
+  }
+  progress(format("%s: encoding and decoding in a child process", name.c_str()));
+  std::string output, error;
+  const bool ran = runChild(exe, mesh_file, bits, &output, &error);
+  std::remove(mesh_file.c_str());
+  if (!ran) {
+    row.error = error;
+    return row;
+  }
+  std::istringstream in(output);
+  std::string word;
+  in >> word;
+  if (word != "ok") {
+    row.error = "unexpected child output: " + output;
+    return row;
+  }
+  while (in >> word) {
+    const size_t eq = word.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = word.substr(0, eq);
+    const char* value = word.c_str() + eq + 1;
+    if (key == "vertices") row.vertices = std::strtoull(value, nullptr, 10);
+    if (key == "triangles") row.triangles = std::strtoull(value, nullptr, 10);
+    if (key == "levels") row.levels = std::atoi(value);
+    if (key == "bytes") row.bytes = std::strtoull(value, nullptr, 10);
+    if (key == "encode_ms") row.encode_ms = std::strtod(value, nullptr);
+    if (key == "decode_ms") row.decode_ms = std::strtod(value, nullptr);
+    if (key == "hwm_before") row.hwm_before = std::strtoull(value, nullptr, 10);
+    if (key == "hwm_after") row.hwm_after = std::strtoull(value, nullptr, 10);
+    if (key == "lossless") row.lossless = std::atoi(value) == 1;
+  }
+  if (row.vertices == 0) {
+    row.error = "child reported no vertices";
+    return row;
+  }
+  const double v = static_cast<double>(row.vertices);
+  row.bpv = 8.0 * static_cast<double>(row.bytes) / v;
+  row.encode_us_per_vertex = row.encode_ms * 1000.0 / v;
+  if (row.hwm_before > 0 && row.hwm_after >= row.hwm_before) {
+    row.encode_peak_bytes_per_vertex = static_cast<double>(row.hwm_after - row.hwm_before) / v;
+  }
+  row.ok = true;
+  if (!row.lossless) row.error = "not lossless";
+  return row;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reports
+
+std::string markdownTable(const std::vector<std::string>& header,
+                          const std::vector<std::vector<std::string>>& rows,
+                          const std::vector<bool>& right_align) {
+  std::vector<size_t> width(header.size());
+  for (size_t c = 0; c < header.size(); ++c) {
+    width[c] = std::max<size_t>(header[c].size(), 3);
+    for (const auto& row : rows) width[c] = std::max(width[c], row[c].size());
+  }
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string s = "|";
+    for (size_t c = 0; c < cells.size(); ++c) {
+      const std::string pad(width[c] - cells[c].size(), ' ');
+      s += " " + (right_align[c] ? pad + cells[c] : cells[c] + pad) + " |";
+    }
+    return s + "\n";
+  };
+  std::string out = line(header);
+  out += "|";
+  for (size_t c = 0; c < header.size(); ++c) {
+    out += right_align[c] ? " " + std::string(width[c] - 1, '-') + ": |"
+                          : " " + std::string(width[c], '-') + " |";
+  }
+  out += "\n";
+  for (const auto& row : rows) out += line(row);
+  return out;
+}
+
+struct Summary {
+  size_t meshes = 0;
+  double size_ratio = kNaN, encode_ratio = kNaN, decode_ratio = kNaN;
+};
+
+double geomean(const std::vector<double>& values) {
+  double sum = 0;
+  size_t n = 0;
+  for (double x : values) {
+    if (std::isfinite(x) && x > 0) {
+      sum += std::log(x);
+      ++n;
+    }
+  }
+  return n ? std::exp(sum / static_cast<double>(n)) : kNaN;
+}
+
+Summary summarize(const std::vector<MeshRow>& rows) {
+  std::vector<double> size, enc, dec;
+  Summary s;
+  for (const MeshRow& r : rows) {
+    if (!(std::isfinite(r.size_ratio) && std::isfinite(r.encode_ratio) &&
+          std::isfinite(r.decode_ratio))) {
+      continue;
+    }
+    ++s.meshes;
+    size.push_back(r.size_ratio);
+    enc.push_back(r.encode_ratio);
+    dec.push_back(r.decode_ratio);
+  }
+  s.size_ratio = geomean(size);
+  s.encode_ratio = geomean(enc);
+  s.decode_ratio = geomean(dec);
+  return s;
+}
+
+std::string integer(uint64_t x) { return std::to_string(x); }
+
+std::string meshReport(const std::vector<MeshRow>& rows, const Summary& summary, int bits, int runs) {
+  const std::vector<std::string> header = {
+      "mesh", "V", "levels", "base V", "WM bytes", "WM bpv", "conn bpv", "geom bpv", "cl7 bpv",
+      "cl10 bpv", "WM/cl10 size", "WM enc ms", "cl10 enc ms", "enc ratio", "WM dec ms",
+      "cl10 dec ms", "dec ratio", "lossless"};
+  std::vector<bool> right(header.size(), true);
+  right[0] = false;
+  right.back() = false;
+  std::vector<std::vector<std::string>> cells;
+  for (const MeshRow& r : rows) {
+    const bool wm = r.wm_ok || r.wm_bytes > 0;
+    cells.push_back({r.name,
+                     r.read_ok ? integer(r.vertices) : "-",
+                     wm ? std::to_string(r.levels) : "-",
+                     wm ? integer(r.base_vertices) : "-",
+                     wm ? integer(r.wm_bytes) : "-",
+                     fixed(r.wm_bpv, 3),
+                     fixed(r.conn_bpv, 3),
+                     fixed(r.geom_bpv, 3),
+                     fixed(r.cl7.bpv, 3),
+                     fixed(r.cl10.bpv, 3),
+                     fixed(r.size_ratio, 3),
+                     millis(r.wm_encode_ms),
+                     millis(r.cl10.encode_ms),
+                     fixed(r.encode_ratio, 2),
+                     millis(r.wm_decode_ms),
+                     millis(r.cl10.decode_ms),
+                     fixed(r.decode_ratio, 2),
+                     !r.read_ok ? "-" : r.lossless ? "ok" : "FAIL"});
+  }
+  std::string out = format("Wavemesh vs Draco, %d-bit positions, median of %d runs\n\n", bits, runs);
+  out += markdownTable(header, cells, right);
+  out += format(
+      "\nGeometric means over %zu meshes: WM/cl10 size %s, WM/cl10 encode time %s, "
+      "WM/cl10 decode time %s\n",
+      summary.meshes, fixed(summary.size_ratio, 3).c_str(), fixed(summary.encode_ratio, 2).c_str(),
+      fixed(summary.decode_ratio, 2).c_str());
+  return out;
+}
+
+double scalingRatio(const std::vector<ScalingRow>& rows) {
+  const ScalingRow* small = nullptr;
+  const ScalingRow* large = nullptr;
+  for (const ScalingRow& r : rows) {
+    if (!r.ok) continue;
+    if (!small || r.vertices < small->vertices) small = &r;
+    if (!large || r.vertices > large->vertices) large = &r;
+  }
+  if (!small || !large || small == large) return kNaN;
+  return ratio(large->encode_us_per_vertex, small->encode_us_per_vertex);
+}
+
+std::string scalingReport(const std::vector<ScalingRow>& rows, int bits) {
+  const std::vector<std::string> header = {"mesh", "V", "levels", "WM bytes", "WM bpv",
+                                           "enc ms", "enc us/V", "dec ms", "enc peak B/V",
+                                           "lossless"};
+  std::vector<bool> right(header.size(), true);
+  right[0] = false;
+  right.back() = false;
+  std::vector<std::vector<std::string>> cells;
+  for (const ScalingRow& r : rows) {
+    cells.push_back({r.name, r.ok ? integer(r.vertices) : "-", r.ok ? std::to_string(r.levels) : "-",
+                     r.ok ? integer(r.bytes) : "-", fixed(r.bpv, 3), millis(r.encode_ms),
+                     fixed(r.encode_us_per_vertex, 3), millis(r.decode_ms),
+                     fixed(r.encode_peak_bytes_per_vertex, 0),
+                     !r.ok ? "-" : r.lossless ? "ok" : "FAIL"});
+  }
+  std::string out = format(
+      "Scaling on generated closed meshes, %d-bit positions, one run each in a fresh process\n\n",
+      bits);
+  out += markdownTable(header, cells, right);
+  out += format("\nEncode time per vertex, 1M / 50k: %s (1.00 = linear)\n",
+                fixed(scalingRatio(rows), 2).c_str());
+  return out;
+}
+
+// A small JSON writer: commas and indentation handled here, values escaped.
+class JsonWriter {
+ public:
+  void beginObject() { open('{'); }
+  void endObject() { close('}'); }
+  void beginArray() { open('['); }
+  void endArray() { close(']'); }
+  void key(const std::string& k) {
+    separate();
+    string(k);
+    out_ += ": ";
+    after_key_ = true;
+  }
+  void value(const std::string& s) {
+    separate();
+    string(s);
+  }
+  void value(const char* s) { value(std::string(s)); }
+  void value(bool b) {
+    separate();
+    out_ += b ? "true" : "false";
+  }
+  void value(uint64_t x) {
+    separate();
+    out_ += std::to_string(x);
+  }
+  void value(int x) {
+    separate();
+    out_ += std::to_string(x);
+  }
+  void value(double x) {
+    separate();
+    out_ += std::isfinite(x) ? format("%.9g", x) : "null";
+  }
+  void null() {
+    separate();
+    out_ += "null";
+  }
+  template <typename T>
+  void field(const std::string& k, const T& v) {
+    key(k);
+    value(v);
+  }
+  const std::string& str() const { return out_; }
+
+ private:
+  void open(char c) {
+    separate();
+    out_ += c;
+    first_.push_back(true);
+  }
+  void close(char c) {
+    const bool empty = first_.back();
+    first_.pop_back();
+    if (!empty) newline();
+    out_ += c;
+  }
+  void separate() {
+    if (after_key_) {
+      after_key_ = false;
+      return;
+    }
+    if (first_.empty()) return;
+    if (!first_.back()) out_ += ",";
+    first_.back() = false;
+    newline();
+  }
+  void newline() {
+    out_ += "\n";
+    out_.append(2 * first_.size(), ' ');
+  }
+  void string(const std::string& s) {
+    out_ += '"';
+    for (unsigned char c : s) {
+      switch (c) {
+        case '"': out_ += "\\\""; break;
+        case '\\': out_ += "\\\\"; break;
+        case '\n': out_ += "\\n"; break;
+        case '\r': out_ += "\\r"; break;
+        case '\t': out_ += "\\t"; break;
+        default:
+          if (c < 0x20) {
+            out_ += format("\\u%04x", c);
+          } else {
+            out_ += static_cast<char>(c);
+          }
+      }
+    }
+    out_ += '"';
+  }
+
+  std::string out_;
+  std::vector<bool> first_;
+  bool after_key_ = false;
+};
+
+void jsonDraco(JsonWriter* j, const char* name, const DracoFigures& f) {
+  j->key(name);
+  j->beginObject();
+  j->field("ok", f.ok);
+  if (f.ok) {
+    j->field("bytes", f.bytes);
+    j->field("bpv", f.bpv);
+    j->field("encode_ms", f.encode_ms);
+    j->field("decode_ms", f.decode_ms);
+    j->field("decoded_triangles", f.decoded_faces);
+  } else {
+    j->field("error", f.error);
+  }
+  j->endObject();
+}
+
+std::string jsonReport(const std::vector<MeshRow>& rows, const Summary& summary,
+                       const std::vector<ScalingRow>& scaling, bool with_scaling, int bits,
+                       int runs) {
+  JsonWriter j;
+  j.beginObject();
+  j.field("tool", "wavemesh-bench");
+  j.field("position_bits", bits);
+  j.field("runs", runs);
+  j.key("meshes");
+  j.beginArray();
+  for (const MeshRow& r : rows) {
+    j.beginObject();
+    j.field("mesh", r.name);
+    j.field("path", r.path);
+    if (r.error.empty()) {
+      j.key("error");
+      j.null();
+    } else {
+      j.field("error", r.error);
+    }
+    if (r.read_ok) {
+      j.field("vertices", r.vertices);
+      j.field("triangles", r.triangles);
+      j.key("wavemesh");
+      j.beginObject();
+      j.field("ok", r.wm_ok);
+      j.field("levels", r.levels);
+      j.field("base_vertices", r.base_vertices);
+      j.field("bytes", r.wm_bytes);
+      j.field("bpv", r.wm_bpv);
+      j.field("connectivity_bpv", r.conn_bpv);
+      j.field("geometry_bpv", r.geom_bpv);
+      j.field("encode_ms", r.wm_encode_ms);
+      j.field("decode_ms", r.wm_decode_ms);
+      j.field("lossless", r.lossless);
+      j.endObject();
+      jsonDraco(&j, "draco_cl7", r.cl7);
+      jsonDraco(&j, "draco_cl10", r.cl10);
+      j.key("ratios_vs_cl10");
+      j.beginObject();
+      j.field("size", r.size_ratio);
+      j.field("encode_time", r.encode_ratio);
+      j.field("decode_time", r.decode_ratio);
+      j.endObject();
+    }
+    j.endObject();
+  }
+  j.endArray();
+  j.key("summary");
+  j.beginObject();
+  j.field("meshes", static_cast<uint64_t>(summary.meshes));
+  j.field("geomean_size_ratio", summary.size_ratio);
+  j.field("geomean_encode_time_ratio", summary.encode_ratio);
+  j.field("geomean_decode_time_ratio", summary.decode_ratio);
+  j.endObject();
+  if (with_scaling) {
+    j.key("scaling");
+    j.beginObject();
+    j.key("meshes");
+    j.beginArray();
+    for (const ScalingRow& r : scaling) {
+      j.beginObject();
+      j.field("mesh", r.name);
+      j.field("target_vertices", static_cast<uint64_t>(r.target_vertices));
+      if (r.error.empty()) {
+        j.key("error");
+        j.null();
+      } else {
+        j.field("error", r.error);
+      }
+      if (r.ok) {
+        j.field("vertices", r.vertices);
+        j.field("triangles", r.triangles);
+        j.field("levels", r.levels);
+        j.field("bytes", r.bytes);
+        j.field("bpv", r.bpv);
+        j.field("encode_ms", r.encode_ms);
+        j.field("encode_us_per_vertex", r.encode_us_per_vertex);
+        j.field("decode_ms", r.decode_ms);
+        j.field("peak_rss_before_encode_bytes", r.hwm_before);
+        j.field("peak_rss_after_encode_bytes", r.hwm_after);
+        j.field("encode_peak_bytes_per_vertex", r.encode_peak_bytes_per_vertex);
+        j.field("lossless", r.lossless);
+      }
+      j.endObject();
+    }
+    j.endArray();
+    j.field("encode_time_per_vertex_ratio_1m_to_50k", scalingRatio(scaling));
+    j.endObject();
+  }
+  j.endObject();
+  return j.str() + "\n";
+}
+
+bool writeFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) {
+    progress("cannot write " + path);
+    return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Command line
+
+struct Options {
+  int bits = 12;
+  int runs = 5;
+  std::string json;
+  std::string markdown;
+  bool generated = false;
+  std::vector<std::string> inputs;
+};
+
+void usage(FILE* to) {
+  std::fprintf(to,
+               "usage: wavemesh-bench [--bits N] [--runs R] [--json OUT.json] [--markdown OUT.md]\n"
+               "                      [--generated-1m] FILES...\n"
+               "  FILES         .obj .off .ply .stl meshes; a directory stands for its mesh files\n"
+               "  --bits N      quantization bits per coordinate, 8..24 (default 12)\n"
+               "  --runs R      encodes and decodes per codec and mesh; medians reported (default 5)\n"
+               "  --json F      also write the results as JSON to F\n"
+               "  --markdown F  also write the tables to F\n"
+               "  --generated-1m  scaling test on generated meshes of 50k and 1M vertices\n");
+}
+
+bool parseInt(const char* s, int lo, int hi, int* out) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s, &end, 10);
+  if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
+bool isMeshFile(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
+}
+
+std::vector<std::string> expandInputs(const std::vector<std::string>& inputs) {
+  std::vector<std::string> files;
+  for (const std::string& input : inputs) {
+    std::error_code ec;
+    if (!fs::is_directory(input, ec)) {
+      files.push_back(input);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const fs::directory_entry& entry : fs::directory_iterator(input, ec)) {
+      std::error_code entry_ec;
+      if (entry.is_regular_file(entry_ec) && isMeshFile(entry.path())) {
+        found.push_back(entry.path().string());
+      }
+    }
+    if (ec) progress("cannot list " + input + ": " + ec.message());
+    if (found.empty()) progress("no mesh files in " + input);
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], kChildFlag) == 0) {
+    int bits = 0;
+    if (argc != 4 || !parseInt(argv[3], 8, 24, &bits)) {
+      std::fprintf(stderr, "wavemesh-bench: bad %s arguments\n", kChildFlag);
+      return 2;
+    }
+    return runScalingChild(argv[2], bits);
+  }
+
+  Options opt;
+  bool options_done = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto needValue = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "wavemesh-bench: %s needs a value\n", name);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (options_done || arg.empty() || arg[0] != '-' || arg == "-") {
+      opt.inputs.push_back(arg);
+    } else if (arg == "--") {
+      options_done = true;
+    } else if (arg == "--bits") {
+      if (!parseInt(needValue("--bits"), 8, 24, &opt.bits)) {
+        std::fprintf(stderr, "wavemesh-bench: --bits must be an integer in 8..24\n");
+        return 2;
+      }
+    } else if (arg == "--runs") {
+      if (!parseInt(needValue("--runs"), 1, 1000000, &opt.runs)) {
+        std::fprintf(stderr, "wavemesh-bench: --runs must be a positive integer\n");
+        return 2;
+      }
+    } else if (arg == "--json") {
+      opt.json = needValue("--json");
+    } else if (arg == "--markdown") {
+      opt.markdown = needValue("--markdown");
+    } else if (arg == "--generated-1m") {
+      opt.generated = true;
+    } else if (arg == "--help" || arg == "-h") {
+      usage(stdout);
+      return 0;
+    } else {
+      std::fprintf(stderr, "wavemesh-bench: unknown option %s\n", arg.c_str());
+      usage(stderr);
+      return 2;
+    }
+  }
+  if (opt.inputs.empty() && !opt.generated) {
+    usage(stderr);
+    return 2;
+  }
+
+  bool all_ok = true;
+  const std::vector<std::string> files = expandInputs(opt.inputs);
+  if (!opt.inputs.empty() && files.empty()) all_ok = false;
+  std::vector<MeshRow> rows;
+  for (size_t i = 0; i < files.size(); ++i) {
+    progress(format("[%zu/%zu] %s", i + 1, files.size(), files[i].c_str()));
+    rows.push_back(benchMesh(files[i], opt.bits, opt.runs));
+    if (!rows.back().error.empty()) all_ok = false;
+  }
+  const Summary summary = summarize(rows);
+  std::string report;
+  if (!files.empty()) report = meshReport(rows, summary, opt.bits, opt.runs);
+  if (!report.empty()) {
+    std::fputs(report.c_str(), stdout);
+    std::fflush(stdout);
+  }
+
+  std::vector<ScalingRow> scaling;
+  if (opt.generated) {
+    const std::string exe = selfExecutable();
+    // The 1M case first; each case runs in a fresh process anyway.
+    const std::pair<const char*, uint32_t> cases[] = {{"sphere-1m", 1000000}, {"sphere-50k", 50000}};
+    for (const auto& c : cases) {
+      if (exe.empty()) {
+        ScalingRow row;
+        row.name = c.first;
+        row.target_vertices = c.second;
+        row.error = "cannot find the bench executable (/proc/self/exe)";
+        scaling.push_back(row);
+      } else {
+        scaling.push_back(scalingCase(c.first, c.second, 20030914, opt.bits, exe));
+      }
+      if (!scaling.back().error.empty()) {
+        progress(scaling.back().name + ": " + scaling.back().error);
+        all_ok = false;
+      }
+    }
+    const std::string table = scalingReport(scaling, opt.bits);
+    std::fputs((report.empty() ? "" : "\n"), stdout);
+    std::fputs(table.c_str(), stdout);
+    report += (report.empty() ? "" : "\n") + table;
+  }
+
+  if (!opt.markdown.empty() && !writeFile(opt.markdown, report)) all_ok = false;
+  if (!opt.json.empty() &&
+      !writeFile(opt.json, jsonReport(rows, summary, scaling, opt.generated, opt.bits, opt.runs))) {
+    all_ok = false;
+  }
+  return all_ok ? 0 : 1;
+}
