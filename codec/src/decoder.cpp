@@ -44,6 +44,7 @@ struct StreamDecoder::State {
   int levelsDecoded = 0;
   int maxLevels = -1;    // stop after this many levels (decode() of a coarse level); -1: all
   std::vector<uint32_t> triangles;
+  Topology topology;  // of `triangles`
   std::vector<int32_t> positions;
   SideData side;
   RefinementModels refinementModels;
@@ -89,6 +90,8 @@ struct StreamDecoder::State {
         return corrupt(0, "bad base mesh triangles");
       if (!decodeBaseGeometry(geom->data, geom->size, entry.vertices, bits, &positions))
         return corrupt(0, "bad base mesh positions");
+      if (header.levels.size() > 1 && !topology.build(triangles, entry.vertices))
+        return corrupt(0, "base mesh is not manifold");
       const LevelEntry& last = header.levels.back();
       if (!decodeSideData(sideData->data, sideData->size, last.vertices, bits, &side))
         return corrupt(0, "bad side data");
@@ -102,8 +105,7 @@ struct StreamDecoder::State {
     const SubStream* geom = findSubStream(parts, kResiduals);
     if (!conn || !geom) return corrupt(k, "missing refinement sub-stream");
     const uint32_t coarseVertices = static_cast<uint32_t>(positions.size() / 3);
-    Topology topo;
-    if (!topo.build(triangles, coarseVertices)) return corrupt(k, "coarse mesh is not manifold");
+    const Topology& topo = topology;
     RefinedLevel refined;
     {
       RangeDecoder rc(conn->data, conn->size);
@@ -113,12 +115,16 @@ struct StreamDecoder::State {
     }
     if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
       return corrupt(k, "refinement does not match the level's counts");
+    Topology refinedTopo;
+    if (!refinedTopo.build(refined.triangles, entry.vertices)) return corrupt(k, "refined mesh is not manifold");
     {
       RangeDecoder rc(geom->data, geom->size);
-      if (!decodeLevelGeometry(rc, geometryModels, triangles, topo, refined, &positions, bits))
+      if (!decodeLevelGeometry(rc, geometryModels, {triangles, topo, refined, refinedTopo, bits}, &positions))
         return corrupt(k, "position outside the grid");
     }
     triangles = std::move(refined.triangles);
+    topology = std::move(refinedTopo);
+    topology.triangles = &triangles;
     return Status::Ok();
   }
 

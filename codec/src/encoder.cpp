@@ -161,14 +161,18 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
   RefinementModels refinementModels;
   GeometryModels geometryModels;
   std::vector<int32_t> globalToFine(globalCount, -1);
+  // The adjacency of the current mesh; each level's refined mesh is built once and becomes
+  // the next level's coarse mesh, as in the decoder.
+  Topology topo;
+  bool ok = topo.build(current, static_cast<uint32_t>(w->decToGlobal.size()));
   for (int i = static_cast<int>(levels.size()) - 1; i >= 0; --i) {
     const PyramidLevel& level = levels[i];
     const uint32_t coarseVertices = static_cast<uint32_t>(w->decToGlobal.size());
-    Topology topo, fineTopo;
+    Topology fineTopo;
     std::vector<uint32_t> fineLocal = level.fine;
     const std::vector<uint32_t> fineIds = compact(&fineLocal, &scratch);
     for (uint32_t k = 0; k < fineIds.size(); ++k) globalToFine[fineIds[k]] = static_cast<int32_t>(k);
-    bool ok = topo.build(current, coarseVertices) && fineTopo.build(fineLocal, static_cast<uint32_t>(fineIds.size()));
+    ok = ok && fineTopo.build(fineLocal, static_cast<uint32_t>(fineIds.size()));
 
     std::vector<uint8_t> conn, geom;
     RefinedLevel refined;
@@ -185,15 +189,18 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
       w->failedLevel = i;
       return;
     }
-    std::vector<int32_t> actual;
     for (size_t k = coarseVertices; k < w->decToGlobal.size(); ++k)
-      actual.insert(actual.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
+      pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
+    Topology refinedTopo;
+    if (!refinedTopo.build(refined.triangles, static_cast<uint32_t>(w->decToGlobal.size()))) {
+      w->failedLevel = i;
+      return;
+    }
     {
       RangeEncoder rc(&geom);
-      encodeLevelGeometry(rc, geometryModels, current, topo, refined, pos, actual, bits);
+      encodeLevelGeometry(rc, geometryModels, {current, topo, refined, refinedTopo, bits}, pos);
       rc.finish();
     }
-    pos.insert(pos.end(), actual.begin(), actual.end());
     std::vector<uint8_t> chunk;
     appendSubStream(kRefinement, conn, &chunk);
     appendSubStream(kResiduals, geom, &chunk);
@@ -201,6 +208,8 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
                           static_cast<uint32_t>(refined.triangles.size() / 3)});
     w->chunks.push_back(std::move(chunk));
     current = std::move(refined.triangles);
+    topo = std::move(refinedTopo);
+    topo.triangles = &current;
     if (progress) progress(0.5 + 0.5 * (levels.size() - i) / levels.size());
   }
 }
@@ -247,8 +256,11 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     const std::vector<uint32_t> ids = compact(&local, &scratch);
     Topology topo;
     if (!topo.build(local, static_cast<uint32_t>(ids.size()))) break;
+    std::vector<int32_t> localPositions(3 * ids.size());
+    for (size_t k = 0; k < ids.size(); ++k)
+      for (int ax = 0; ax < 3; ++ax) localPositions[3 * k + ax] = globalPositions[3 * ids[k] + ax];
     SimplifiedLevel simplified;
-    simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()), &simplified);
+    simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()), localPositions.data(), &simplified);
     if (std::getenv("WAVEMESH_DEBUG"))
       std::fprintf(stderr, "level: %zu vertices, %zu faces -> %zu removed (%zu centres)\n", ids.size(), local.size() / 3,
                    simplified.children.size() + simplified.centres.size(), simplified.centres.size());

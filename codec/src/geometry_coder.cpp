@@ -1,7 +1,6 @@
 #include "geometry_coder.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdlib>
 
 namespace wavemesh {
@@ -18,101 +17,289 @@ inline int bitLength(uint64_t v) {
   return n;
 }
 
-// Apex of the face beyond half-edge h's twin across edge `e` of h's face, or -1.
+// Apex of the face across edge e (a half-edge of some face), or -1 on a boundary.
 inline int64_t apexAcross(const std::vector<uint32_t>& tri, const Topology& topo, int32_t e) {
   const int32_t t = topo.twin[e];
   return t < 0 ? -1 : static_cast<int64_t>(tri[prevHalfEdge(t)]);
 }
 
-}  // namespace
-
-void predictPositions(const std::vector<uint32_t>& tri, const Topology& topo, const RefinedLevel& level,
-                      const std::vector<int32_t>& pos, Predictor predictor, int bits,
-                      std::vector<int32_t>* predictions) {
-  const int64_t maxq = (int64_t{1} << bits) - 1;
-  const std::vector<int32_t>& splitEdge = level.splitEdge;
-  predictions->resize((splitEdge.size() + level.centreFace.size()) * 3);
+// Coarse-mesh prediction of every new vertex (edge vertices: midpoint or butterfly; centres:
+// centroid), 3 per vertex in new-vertex order.
+void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, bool butterfly,
+                       std::vector<int32_t>* out) {
+  const std::vector<uint32_t>& tri = g.coarse;
+  const std::vector<int32_t>& splitEdge = g.level.splitEdge;
+  out->resize((splitEdge.size() + g.level.centreFace.size()) * 3);
   for (size_t k = 0; k < splitEdge.size(); ++k) {
     const int32_t h = splitEdge[k];
     const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
-    int64_t p[3];
-    bool done = false;
-    if (predictor == kButterfly && topo.twin[h] >= 0) {
-      // Butterfly: 1/2 of the edge ends, 1/8 of the two apices, -1/16 of the four wings.
-      const int32_t t = topo.twin[h];
+    int32_t* p = &(*out)[3 * k];
+    const int32_t t = g.coarseTopo.twin[h];
+    if (butterfly && t >= 0) {
       const uint32_t c = tri[prevHalfEdge(h)], d = tri[prevHalfEdge(t)];
-      const int64_t w[4] = {apexAcross(tri, topo, nextHalfEdge(h)), apexAcross(tri, topo, prevHalfEdge(h)),
-                            apexAcross(tri, topo, nextHalfEdge(t)), apexAcross(tri, topo, prevHalfEdge(t))};
+      const int64_t w[4] = {apexAcross(tri, g.coarseTopo, nextHalfEdge(h)), apexAcross(tri, g.coarseTopo, prevHalfEdge(h)),
+                            apexAcross(tri, g.coarseTopo, nextHalfEdge(t)), apexAcross(tri, g.coarseTopo, prevHalfEdge(t))};
       if (w[0] >= 0 && w[1] >= 0 && w[2] >= 0 && w[3] >= 0) {
+        // 1/2 of the edge's ends, 1/8 of its two apices, -1/16 of the four wings.
         for (int ax = 0; ax < 3; ++ax) {
           const int64_t s = 8 * (int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) + 2 * (int64_t{pos[3 * c + ax]} + pos[3 * d + ax]) -
                             (int64_t{pos[3 * w[0] + ax]} + pos[3 * w[1] + ax] + pos[3 * w[2] + ax] + pos[3 * w[3] + ax]);
-          p[ax] = floorDiv(s + 8, 16);
+          p[ax] = static_cast<int32_t>(floorDiv(s + 8, 16));
         }
-        done = true;
+        continue;
       }
     }
-    if (!done) {
-      for (int ax = 0; ax < 3; ++ax) p[ax] = floorDiv(int64_t{pos[3 * a + ax]} + pos[3 * b + ax], 2);
-    }
-    for (int ax = 0; ax < 3; ++ax) (*predictions)[3 * k + ax] = static_cast<int32_t>(std::clamp<int64_t>(p[ax], 0, maxq));
+    for (int ax = 0; ax < 3; ++ax) p[ax] = static_cast<int32_t>(floorDiv(int64_t{pos[3 * a + ax]} + pos[3 * b + ax], 2));
   }
-  for (size_t k = 0; k < level.centreFace.size(); ++k) {
-    const uint32_t* f = &tri[3 * level.centreFace[k]];
-    int32_t* out = &(*predictions)[3 * (splitEdge.size() + k)];
+  for (size_t k = 0; k < g.level.centreFace.size(); ++k) {
+    const uint32_t* f = &tri[3 * g.level.centreFace[k]];
+    int32_t* p = &(*out)[3 * (splitEdge.size() + k)];
     for (int ax = 0; ax < 3; ++ax)
-      out[ax] = static_cast<int32_t>(floorDiv(int64_t{pos[3 * f[0] + ax]} + pos[3 * f[1] + ax] + pos[3 * f[2] + ax] + 1, 3));
+      p[ax] = static_cast<int32_t>(floorDiv(int64_t{pos[3 * f[0] + ax]} + pos[3 * f[1] + ax] + pos[3 * f[2] + ax] + 1, 3));
   }
 }
 
-std::vector<uint8_t> lengthBuckets(const std::vector<uint32_t>& tri, const RefinedLevel& level,
-                                   const std::vector<int32_t>& pos) {
-  std::vector<uint8_t> buckets;
-  buckets.reserve(level.splitEdge.size() + level.centreFace.size());
-  auto bucket = [&](uint32_t a, uint32_t b) {
-    uint32_t len = 0;
-    for (int ax = 0; ax < 3; ++ax) len = std::max<uint32_t>(len, static_cast<uint32_t>(std::abs(pos[3 * a + ax] - pos[3 * b + ax])));
-    return static_cast<uint8_t>(std::min(bitLength(len), GeometryModels::kLengthBuckets - 1));
+// Mean of the known fine neighbours of new vertex m (coarse vertices and new vertices
+// before m). False if there is none.
+bool neighbourCentroid(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t m, int64_t* out) {
+  const Topology& ft = g.fineTopo;
+  const std::vector<uint32_t>& tri = g.level.triangles;
+  const int32_t first = ft.vertexEdge[m];
+  if (first < 0) return false;
+  int64_t sum[3] = {0, 0, 0};
+  int64_t count = 0;
+  auto add = [&](uint32_t v) {
+    if (v >= m) return;
+    for (int ax = 0; ax < 3; ++ax) sum[ax] += pos[3 * v + ax];
+    ++count;
   };
-  for (int32_t h : level.splitEdge) buckets.push_back(bucket(tri[h], tri[nextHalfEdge(h)]));
-  for (uint32_t f : level.centreFace) buckets.push_back(bucket(tri[3 * f], tri[3 * f + 1]));
-  return buckets;
+  int32_t h = first;
+  do {
+    add(tri[nextHalfEdge(h)]);
+    const int32_t next = ft.rotate(h);
+    if (next < 0) add(tri[prevHalfEdge(h)]);  // the far end of a boundary fan
+    h = next;
+  } while (h >= 0 && h != first);
+  if (count == 0) return false;
+  for (int ax = 0; ax < 3; ++ax) out[ax] = floorDiv(2 * sum[ax] + count, 2 * count);
+  return true;
 }
 
-void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const std::vector<uint32_t>& tri,
-                         const Topology& topo, const RefinedLevel& level,
-                         const std::vector<int32_t>& pos, const std::vector<int32_t>& actual, int bits) {
-  // Choose the predictor with the smaller estimated cost (sum of residual bit lengths).
-  std::vector<int32_t> pred[kPredictorCount];
-  double cost[kPredictorCount];
-  for (int p = 0; p < kPredictorCount; ++p) {
-    predictPositions(tri, topo, level, pos, static_cast<Predictor>(p), bits, &pred[p]);
-    cost[p] = 0;
-    for (size_t i = 0; i < actual.size(); ++i) cost[p] += bitLength(static_cast<uint32_t>(std::abs(actual[i] - pred[p][i])));
-  }
-  const int best = cost[kButterfly] < cost[kMidpoint] ? kButterfly : kMidpoint;
-  rc.encode(models.predictor[0], best);
-  const std::vector<uint8_t> buckets = lengthBuckets(tri, level, pos);
-  for (size_t k = 0; k < buckets.size(); ++k)
-    for (int ax = 0; ax < 3; ++ax) models.residual[ax][buckets[k]].encode(rc, actual[3 * k + ax] - pred[best][3 * k + ax]);
-}
-
-bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const std::vector<uint32_t>& tri,
-                         const Topology& topo, const RefinedLevel& level,
-                         std::vector<int32_t>* pos, int bits) {
-  const Predictor predictor = rc.decode(models.predictor[0]) ? kButterfly : kMidpoint;
-  std::vector<int32_t> pred;
-  predictPositions(tri, topo, level, *pos, predictor, bits, &pred);
-  const std::vector<uint8_t> buckets = lengthBuckets(tri, level, *pos);
-  const int64_t maxq = (int64_t{1} << bits) - 1;
-  for (size_t k = 0; k < buckets.size(); ++k) {
-    for (int ax = 0; ax < 3; ++ax) {
-      int32_t r;
-      if (!models.residual[ax][buckets[k]].decode(rc, &r)) return false;
-      const int64_t v = int64_t{pred[3 * k + ax]} + r;
-      if (v < 0 || v > maxq) return false;
-      pos->push_back(static_cast<int32_t>(v));
+// Mean of the fine parallelograms around new vertex m over known vertices (< m). False if
+// there is none.
+bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t m, int64_t* out) {
+  const Topology& ft = g.fineTopo;
+  const std::vector<uint32_t>& tri = g.level.triangles;
+  const int32_t first = ft.vertexEdge[m];
+  if (first < 0) return false;
+  int64_t sum[3] = {0, 0, 0};
+  int64_t count = 0;
+  int32_t h = first;
+  do {
+    const uint32_t p = tri[nextHalfEdge(h)], q = tri[prevHalfEdge(h)];
+    const int32_t t = ft.twin[nextHalfEdge(h)];  // across p -> q
+    if (t >= 0 && p < m && q < m) {
+      const uint32_t r = tri[prevHalfEdge(t)];
+      if (r < m) {
+        for (int ax = 0; ax < 3; ++ax) sum[ax] += int64_t{pos[3 * p + ax]} + pos[3 * q + ax] - pos[3 * r + ax];
+        ++count;
+      }
     }
+    h = ft.rotate(h);
+  } while (h >= 0 && h != first);
+  if (count == 0) return false;
+  for (int ax = 0; ax < 3; ++ax) out[ax] = floorDiv(2 * sum[ax] + count, 2 * count);
+  return true;
+}
+
+// Twice the summed area vectors of the coarse faces beside half-edge h.
+void edgeNormal(const LevelGeometry& g, const std::vector<int32_t>& pos, int32_t h, int64_t* n) {
+  const std::vector<uint32_t>& tri = g.coarse;
+  auto at = [&](uint32_t v, int ax) { return int64_t{pos[3 * v + ax]}; };
+  auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
+    const int64_t u[3] = {at(b, 0) - at(a, 0), at(b, 1) - at(a, 1), at(b, 2) - at(a, 2)};
+    const int64_t w[3] = {at(c, 0) - at(a, 0), at(c, 1) - at(a, 1), at(c, 2) - at(a, 2)};
+    n[0] += u[1] * w[2] - u[2] * w[1];
+    n[1] += u[2] * w[0] - u[0] * w[2];
+    n[2] += u[0] * w[1] - u[1] * w[0];
+  };
+  n[0] = n[1] = n[2] = 0;
+  const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
+  add(a, b, tri[prevHalfEdge(h)]);
+  const int32_t t = g.coarseTopo.twin[h];
+  if (t >= 0) add(b, a, tri[prevHalfEdge(t)]);
+}
+
+// Prediction of new vertex k (id firstNew + k) under `predictor` and `correction`, clamped
+// to the grid. `coarse` holds the coarse predictions of the predictor's family, `residuals`
+// the residuals against them of the vertices before k.
+void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t firstNew, size_t k, int predictor,
+             int correction, const std::vector<int32_t>& coarse, const std::vector<int32_t>& residuals, int32_t* out) {
+  int64_t p[3] = {coarse[3 * k], coarse[3 * k + 1], coarse[3 * k + 2]};
+  const bool edgeVertex = k < g.level.splitEdge.size();
+  if (edgeVertex && predictor == kParallelogram) {
+    int64_t q[3];
+    if (parallelogram(g, pos, firstNew + static_cast<uint32_t>(k), q))
+      for (int ax = 0; ax < 3; ++ax) p[ax] = q[ax];
+  }
+  if (edgeVertex && predictor == kBlend) {
+    // Along the surface the centroid of the known fine neighbours, across it the butterfly:
+    // p + (c - p) - n (n . (c - p)) / (n . n), n the coarse normal scaled below 2^15.
+    int64_t c[3];
+    if (neighbourCentroid(g, pos, firstNew + static_cast<uint32_t>(k), c)) {
+      int64_t n[3];
+      edgeNormal(g, pos, g.level.splitEdge[k], n);
+      int64_t big = std::max({std::llabs(n[0]), std::llabs(n[1]), std::llabs(n[2])});
+      int shift = 0;
+      while ((big >> shift) >= (int64_t{1} << 15)) ++shift;
+      for (int ax = 0; ax < 3; ++ax) n[ax] = n[ax] >= 0 ? n[ax] >> shift : -((-n[ax]) >> shift);
+      const int64_t nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+      const int64_t d[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+      const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
+      for (int ax = 0; ax < 3; ++ax) p[ax] += d[ax] - (nn > 0 ? floorDiv(2 * n[ax] * nd + nn, 2 * nn) : 0);
+    }
+  }
+  if (correction != 0 && edgeVertex) {
+    // Residuals of the new vertices on the other edges of the two coarse faces, decoded before.
+    const int32_t h = g.level.splitEdge[k], t = g.coarseTopo.twin[h];
+    const int32_t edges[4] = {nextHalfEdge(h), prevHalfEdge(h), t >= 0 ? nextHalfEdge(t) : -1, t >= 0 ? prevHalfEdge(t) : -1};
+    int64_t sum[3] = {0, 0, 0};
+    int64_t count = 0;
+    for (int32_t e : edges) {
+      if (e < 0) continue;
+      const int32_t v = g.level.edgeVertex[e];
+      if (v < 0 || static_cast<uint32_t>(v) - firstNew >= k) continue;
+      for (int ax = 0; ax < 3; ++ax) sum[ax] += residuals[3 * (v - firstNew) + ax];
+      ++count;
+    }
+    if (count > 0)
+      for (int ax = 0; ax < 3; ++ax) p[ax] += floorDiv(sum[ax], count << correction);
+  }
+  const int64_t maxq = (int64_t{1} << g.bits) - 1;
+  for (int ax = 0; ax < 3; ++ax) out[ax] = static_cast<int32_t>(std::clamp<int64_t>(p[ax], 0, maxq));
+}
+
+std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int32_t>& pos) {
+  const std::vector<uint32_t>& tri = g.coarse;
+  std::vector<ResidualContext> out;
+  out.reserve(g.level.splitEdge.size() + g.level.centreFace.size());
+  auto at = [&](uint32_t v, int ax) { return int64_t{pos[3 * v + ax]}; };
+  // Twice the area vector of face (a, b, c), accumulated into n.
+  auto addNormal = [&](uint32_t a, uint32_t b, uint32_t c, int64_t* n) {
+    const int64_t u[3] = {at(b, 0) - at(a, 0), at(b, 1) - at(a, 1), at(b, 2) - at(a, 2)};
+    const int64_t w[3] = {at(c, 0) - at(a, 0), at(c, 1) - at(a, 1), at(c, 2) - at(a, 2)};
+    n[0] += u[1] * w[2] - u[2] * w[1];
+    n[1] += u[2] * w[0] - u[0] * w[2];
+    n[2] += u[0] * w[1] - u[1] * w[0];
+  };
+  auto make = [&](uint32_t a, uint32_t b, const int64_t* n) {
+    ResidualContext rc;
+    uint32_t len = 0;
+    for (int ax = 0; ax < 3; ++ax) len = std::max<uint32_t>(len, static_cast<uint32_t>(std::llabs(at(a, ax) - at(b, ax))));
+    rc.bucket = static_cast<uint8_t>(std::min(bitLength(len), GeometryModels::kLengthBuckets - 1));
+    int axis = 0;
+    for (int ax = 1; ax < 3; ++ax)
+      if (std::llabs(n[ax]) > std::llabs(n[axis])) axis = ax;
+    rc.order[0] = static_cast<uint8_t>(axis);
+    rc.flip = n[axis] < 0;
+    rc.order[1] = static_cast<uint8_t>((axis + 1) % 3);
+    rc.order[2] = static_cast<uint8_t>((axis + 2) % 3);
+    return rc;
+  };
+  for (int32_t h : g.level.splitEdge) {
+    const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
+    int64_t n[3] = {0, 0, 0};
+    addNormal(a, b, tri[prevHalfEdge(h)], n);
+    const int32_t t = g.coarseTopo.twin[h];
+    if (t >= 0) addNormal(b, a, tri[prevHalfEdge(t)], n);
+    out.push_back(make(a, b, n));
+  }
+  for (uint32_t f : g.level.centreFace) {
+    int64_t n[3] = {0, 0, 0};
+    addNormal(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], n);
+    out.push_back(make(tri[3 * f], tri[3 * f + 1], n));
+  }
+  return out;
+}
+
+}  // namespace
+
+void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGeometry& g,
+                         const std::vector<int32_t>& pos) {
+  const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
+  const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
+  // Choose predictor and correction with the smallest estimated cost (sum of the residuals'
+  // bit lengths). All positions are known here, so every candidate is evaluated directly.
+  std::vector<int32_t> coarse[2], residuals[2];
+  for (int b = 0; b < 2; ++b) {
+    coarsePredictions(g, pos, b == 1, &coarse[b]);
+    residuals[b].resize(3 * count);
+    for (size_t i = 0; i < 3 * count; ++i) residuals[b][i] = pos[3 * firstNew + i] - coarse[b][i];
+  }
+  int bestPredictor = kMidpoint, bestCorrection = 0;
+  uint64_t bestCost = UINT64_MAX;
+  for (int p = 0; p < kPredictorCount; ++p) {
+    const int family = p == kMidpoint ? 0 : 1;
+    for (int corr = 0; corr < kCorrectionCount; ++corr) {
+      uint64_t cost = 0;
+      for (size_t k = 0; k < count && cost < bestCost; ++k) {
+        int32_t q[3];
+        predict(g, pos, firstNew, k, p, corr, coarse[family], residuals[family], q);
+        for (int ax = 0; ax < 3; ++ax) cost += bitLength(static_cast<uint32_t>(std::abs(pos[3 * (firstNew + k) + ax] - q[ax])));
+      }
+      if (cost < bestCost) {
+        bestCost = cost;
+        bestPredictor = p;
+        bestCorrection = corr;
+      }
+    }
+  }
+  rc.encode(models.predictor[0], bestPredictor >> 1);
+  rc.encode(models.predictor[1 + (bestPredictor >> 1)], bestPredictor & 1);
+  rc.encode(models.correction[0], bestCorrection != 0);
+  if (bestCorrection != 0) rc.encode(models.correction[1], bestCorrection == 2);
+
+  const int family = bestPredictor == kMidpoint ? 0 : 1;
+  const std::vector<ResidualContext> contexts = residualContexts(g, pos);
+  for (size_t k = 0; k < count; ++k) {
+    int32_t q[3];
+    predict(g, pos, firstNew, k, bestPredictor, bestCorrection, coarse[family], residuals[family], q);
+    for (int role = 0; role < 3; ++role) {
+      const int ax = contexts[k].order[role];
+      const int32_t r = pos[3 * (firstNew + k) + ax] - q[ax];
+      models.residual[role][contexts[k].bucket].encode(rc, role == 0 && contexts[k].flip ? -r : r);
+    }
+  }
+}
+
+bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
+                         std::vector<int32_t>* pos) {
+  int predictor = rc.decode(models.predictor[0]) << 1;
+  predictor |= rc.decode(models.predictor[1 + (predictor >> 1)]);
+  int correction = rc.decode(models.correction[0]);
+  if (correction) correction = 1 + rc.decode(models.correction[1]);
+
+  const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
+  const uint32_t firstNew = static_cast<uint32_t>(pos->size() / 3);
+  std::vector<int32_t> coarse, residuals(3 * count);
+  coarsePredictions(g, *pos, predictor != kMidpoint, &coarse);
+  const std::vector<ResidualContext> contexts = residualContexts(g, *pos);
+  const int64_t maxq = (int64_t{1} << g.bits) - 1;
+  pos->resize(pos->size() + 3 * count);
+  for (size_t k = 0; k < count; ++k) {
+    int32_t q[3];
+    predict(g, *pos, firstNew, k, predictor, correction, coarse, residuals, q);
+    int32_t* v = &(*pos)[3 * (firstNew + k)];
+    for (int role = 0; role < 3; ++role) {
+      const int ax = contexts[k].order[role];
+      int32_t r;
+      if (!models.residual[role][contexts[k].bucket].decode(rc, &r)) return false;
+      if (role == 0 && contexts[k].flip) r = -r;
+      const int64_t x = int64_t{q[ax]} + r;
+      if (x < 0 || x > maxq) return false;
+      v[ax] = static_cast<int32_t>(x);
+    }
+    for (int ax = 0; ax < 3; ++ax) residuals[3 * k + ax] = v[ax] - coarse[3 * k + ax];
   }
   return true;
 }

@@ -1,6 +1,19 @@
-// Geometry of a refinement level: each new vertex is predicted from the coarse mesh in
-// integers (midpoint of its edge, or the butterfly stencil), and the residual (position -
-// prediction) is coded per axis with adaptive models chosen by the length of the split edge.
+// Geometry of a refinement level. Each new vertex is predicted in integers, and the residual
+// (position - prediction) is coded per axis with adaptive models.
+//
+// Predictors (chosen per level by the encoder, signalled in two bits):
+//   midpoint      the middle of the split coarse edge (the reference's lazy wavelet);
+//   butterfly     the 8-point butterfly stencil on the coarse mesh (midpoint when a wing is
+//                 missing);
+//   parallelogram the mean of the fine-mesh parallelograms p + q - r over the fine faces
+//                 (m, p, q) around the new vertex m whose p, q and opposite apex r are
+//                 already known (coarse vertices, or new vertices decoded before m);
+//                 butterfly when there is none;
+//   blend         the mean of butterfly and parallelogram.
+// Face centres are predicted by the centroid of their face. A per-level neighbour
+// correction may add a fraction of the mean residual of the new vertices decoded before on
+// the other edges of the same coarse faces.
+//
 // Prediction and contexts are shared by encoder and decoder; the arithmetic is exact, so the
 // reconstruction is bit-exact on every platform.
 #pragma once
@@ -14,37 +27,45 @@
 
 namespace wavemesh {
 
-enum Predictor : int { kMidpoint = 0, kButterfly = 1, kPredictorCount = 2 };
+enum Predictor : int { kMidpoint = 0, kButterfly = 1, kParallelogram = 2, kBlend = 3, kPredictorCount = 4 };
+// Neighbour correction: none, 1/2 or 1/4 of the mean residual of the neighbours.
+constexpr int kCorrectionCount = 3;
 
 struct GeometryModels {
   static constexpr int kLengthBuckets = 20;
-  BitModel predictor[kPredictorCount - 1];
-  SIntModel residual[3][kLengthBuckets];
+  BitModel predictor[3];  // binary tree over the four predictors
+  BitModel correction[2];
+  SIntModel residual[3][kLengthBuckets];  // [role: normal, tangent, tangent][edge length bucket]
 };
 
-// Predictions (3 per new vertex, in new-vertex order) for the vertices `level` adds to the
-// coarse mesh, from `positions` (3 per vertex; the coarse ones are read), clamped to the grid.
-// Edge vertices use `predictor`; face centres the centroid of their face.
-void predictPositions(const std::vector<uint32_t>& coarse, const Topology& topo, const RefinedLevel& level,
-                      const std::vector<int32_t>& positions, Predictor predictor, int bits,
-                      std::vector<int32_t>* predictions);
+// What both sides know when the geometry of a level is coded.
+struct LevelGeometry {
+  const std::vector<uint32_t>& coarse;  // coarse triangles
+  const Topology& coarseTopo;
+  const RefinedLevel& level;            // the refinement (new vertices, their edges)
+  const Topology& fineTopo;             // adjacency of level.triangles
+  int bits;
+};
 
-// Residual context of each new vertex: the bit length of its coarse edge (for a centre, of
-// its face's first edge).
-std::vector<uint8_t> lengthBuckets(const std::vector<uint32_t>& coarse, const RefinedLevel& level,
-                                   const std::vector<int32_t>& positions);
+// How the residual of a new vertex is coded: the bit length of its coarse edge (for a
+// centre, of its face's first edge) selects the models, and the axes are coded normal-most
+// first (the axis where the coarse faces' normal is largest), so that each model sees
+// residuals of one role: across the surface or along it. The normal-most residual is coded
+// with the sign of the normal on that axis, so that "outwards" is one sign everywhere.
+struct ResidualContext {
+  uint8_t bucket;
+  uint8_t order[3];
+  bool flip;
+};
 
-// Encoder: picks the cheaper predictor, writes it and the residuals of `actual` (3 per new
-// vertex, in new-vertex order).
-void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const std::vector<uint32_t>& coarse,
-                         const Topology& topo, const RefinedLevel& level,
-                         const std::vector<int32_t>& positions, const std::vector<int32_t>& actual,
-                         int bits);
+// Encoder: picks the cheapest predictor and correction, writes them and the residuals.
+// `positions` holds the coarse vertices followed by the new ones (their actual positions).
+void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGeometry& g,
+                         const std::vector<int32_t>& positions);
 
-// Decoder: reads the predictor and residuals and appends the new vertices to `positions`.
-// Returns false if a decoded coordinate falls outside the grid (corrupt stream).
-bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const std::vector<uint32_t>& coarse,
-                         const Topology& topo, const RefinedLevel& level,
-                         std::vector<int32_t>* positions, int bits);
+// Decoder: reads the level's geometry and appends the new vertices to `positions`. Returns
+// false if a decoded coordinate falls outside the grid (corrupt stream).
+bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
+                         std::vector<int32_t>* positions);
 
 }  // namespace wavemesh

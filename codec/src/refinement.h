@@ -32,8 +32,9 @@
 namespace wavemesh {
 
 struct RefinementModels {
-  // Split-bit context: (edges of the face decided before, of which split) x boundary edge.
-  static constexpr int kSplitContexts = 12;
+  // Split-bit context: (edges of the face known, of which split) x the same for the face
+  // across the edge, or a boundary edge.
+  static constexpr int kSplitContexts = 6 * 7;
   BitModel regular;
   BitModel split[kSplitContexts];
   BitModel centre;
@@ -46,6 +47,7 @@ struct RefinedLevel {
   std::vector<uint32_t> triangles;    // the finer mesh
   std::vector<int32_t> splitEdge;     // per edge vertex: the coarse half-edge it splits
   std::vector<uint32_t> centreFace;   // per centre vertex (numbered after the edge vertices)
+  std::vector<int32_t> edgeVertex;    // per coarse half-edge: the vertex splitting it, or -1
   bool regular = false;
 };
 
@@ -84,17 +86,24 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       }
       int bit = 1;
       if (!out->regular) {
-        int decided = 0, splits = 0;
-        for (int j = 0; j < 3; ++j) {
-          if (j == i) continue;
-          const int32_t g = static_cast<int32_t>(f) + j;
-          const int32_t gt = topo.twin[g];
-          if (j < i || (gt >= 0 && gt < g)) {
-            ++decided;
-            splits += mid[j < i ? g : gt] >= 0;
+        // Context: how many edges of this face, and of the face across, are already known
+        // and how many of those are split.
+        auto known = [&](size_t face, int skip, int* decided, int* splits) {
+          for (int j = 0; j < 3; ++j) {
+            if (j == skip) continue;
+            const int32_t g = static_cast<int32_t>(face) + j;
+            const int32_t gt = topo.twin[g];
+            // Known: visited already, i.e. g itself was passed, or its twin was.
+            const bool passed = g < h || (gt >= 0 && gt < h);
+            if (!passed) continue;
+            ++*decided;
+            *splits += mid[g] >= 0 || (gt >= 0 && mid[gt] >= 0);
           }
-        }
-        const int ctx = (decided * (decided + 1) / 2 + splits) * 2 + (t < 0);
+        };
+        int decided = 0, splits = 0, tDecided = 0, tSplits = 0;
+        known(f, i, &decided, &splits);
+        if (t >= 0) known(static_cast<size_t>(t) / 3 * 3, t % 3, &tDecided, &tSplits);
+        const int ctx = ((decided * (decided + 1) / 2 + splits) * 7 + (t < 0 ? 6 : tDecided * (tDecided + 1) / 2 + tSplits));
         bit = symbols.split(models.split[ctx], coarse[h], coarse[nextHalfEdge(h)]);
       }
       if (bit) {
@@ -108,6 +117,7 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     }
   }
 
+  out->edgeVertex = mid;
   const size_t faceCount = halfEdges / 3;
   std::vector<int32_t> centre(faceCount, -1);
   if (!out->regular) {

@@ -1,7 +1,6 @@
 #include "simplifier.h"
 
-#include <cstdio>
-#include <cstdlib>
+#include <algorithm>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -30,8 +29,8 @@ struct Gate {
 
 class Simplifier {
  public:
-  Simplifier(const std::vector<uint32_t>& tri, const Topology& topo, uint32_t n)
-      : tri_(tri), topo_(topo), n_(n), faceCount_(static_cast<uint32_t>(tri.size() / 3)) {
+  Simplifier(const std::vector<uint32_t>& tri, const Topology& topo, uint32_t n, const int32_t* positions)
+      : tri_(tri), topo_(topo), n_(n), faceCount_(static_cast<uint32_t>(tri.size() / 3)), pos_(positions) {
     state_.assign(n, kFree);
     parentA_.assign(n, 0);
     parentB_.assign(n, 0);
@@ -52,17 +51,6 @@ class Simplifier {
     removeValenceThree();
     growIrregular();
     repair();
-    if (std::getenv("WAVEMESH_DEBUG")) {
-      int hist[16] = {0}, kept[16] = {0};
-      for (uint32_t v = 0; v < n_; ++v) {
-        const uint32_t val = std::min<uint32_t>(topo_.valence[v], 15);
-        hist[val]++;
-        if (state_[v] != kChild) kept[val]++;
-      }
-      std::fprintf(stderr, "  valence:kept/all");
-      for (int i = 2; i < 16; ++i) if (hist[i]) std::fprintf(stderr, " %d:%d/%d", i, kept[i], hist[i]);
-      std::fprintf(stderr, "\n");
-    }
     output(out);
   }
 
@@ -164,7 +152,7 @@ class Simplifier {
     // Look-ahead: every unfinished child around the faces just covered must keep a way to
     // finish (the merge may have taken a face, a vertex or an edge it needed).
     bool ok = true;
-    if (!repairing_ && lookAhead_) {
+    if (!repairing_) {
       uint32_t around[12];
       int nAround = 0;
       for (int i = 0; i < nf; ++i)
@@ -309,6 +297,63 @@ class Simplifier {
     return 0;
   }
 
+  // Candidate merges of one priority group: each is validated on offer, and the best by
+  // geometry (new children closest to the middle of their parent edges: smaller wavelet
+  // details) is applied first. In a dry run, any valid candidate is enough.
+  struct Candidate {
+    uint32_t cv[3], second[3];
+    ChildSpec ch[3];
+    uint32_t faces[4];
+    int nc, nf;
+    bool swap;
+    uint64_t diagonal;
+    int64_t cost;
+  };
+  struct Group {
+    Candidate c[4];
+    int n = 0;
+  };
+
+  void offer(Group* g, const uint32_t cv[3], const ChildSpec* ch, int nc, const uint32_t* faces, int nf,
+             const uint32_t* second = nullptr, uint64_t diagonal = 0) {
+    const bool saved = dryRun_;
+    dryRun_ = true;
+    const bool valid = merge(cv, ch, nc, faces, nf, second, diagonal);
+    dryRun_ = saved;
+    if (!valid) return;
+    Candidate& c = g->c[g->n++];
+    std::copy(cv, cv + 3, c.cv);
+    if (second) std::copy(second, second + 3, c.second);
+    std::copy(ch, ch + nc, c.ch);
+    std::copy(faces, faces + nf, c.faces);
+    c.nc = nc;
+    c.nf = nf;
+    c.swap = second != nullptr;
+    c.diagonal = diagonal;
+    c.cost = 0;
+    for (int i = 0; i < nc; ++i) {
+      if (state_[ch[i].vertex] != kFree || ch[i].p1 == kCentre) continue;
+      for (int ax = 0; ax < 3; ++ax) {
+        const int64_t twice = 2 * int64_t{pos_[3 * ch[i].vertex + ax]} - pos_[3 * ch[i].p1 + ax] - pos_[3 * ch[i].p2 + ax];
+        c.cost += twice < 0 ? -twice : twice;
+      }
+    }
+  }
+
+  bool commit(Group* g) {
+    if (g->n == 0) return false;
+    if (dryRun_) return true;
+    int order[4] = {0, 1, 2, 3};
+    for (int i = 1; i < g->n; ++i)  // insertion sort of at most four
+      for (int j = i; j > 0 && g->c[order[j]].cost < g->c[order[j - 1]].cost; --j) std::swap(order[j], order[j - 1]);
+    for (int i = 0; i < g->n; ++i) {
+      const Candidate& c = g->c[order[i]];
+      if (merge(c.cv, c.ch, c.nc, c.faces, c.nf, c.swap ? c.second : nullptr, c.diagonal)) return true;
+    }
+    g->n = 0;
+    return false;
+  }
+
   bool tryGate(const Gate& g, bool regularOnly) {
     if (!open(g.he)) return false;
     const int32_t h = g.he;
@@ -327,73 +372,86 @@ class Simplifier {
     if (k == 3) {
       const uint32_t x = apex(in[0]), y = apex(in[1]);
       const uint32_t g1 = face(in[0]), g2 = face(in[1]), g3 = face(in[2]);
-      // 4:1: the face beyond x -> y completes the corner at z.
+      // The face beyond x -> y, with apex z, completes a 4:1 corner.
       const int32_t t = across(prevHalfEdge(in[1]));
-      if (open(t)) {
-        const uint32_t z = apex(t);
-        const uint32_t cv[3] = {u, w, z};
-        const ChildSpec ch[3] = {cm, {y, w, z}, {x, z, u}};
-        const uint32_t faces[4] = {g1, g2, g3, face(t)};
-        if (merge(cv, ch, 3, faces, 4)) return true;
+      const bool four = open(t);
+      const uint32_t z = four ? apex(t) : 0;
+      const uint32_t faces3[3] = {g1, g2, g3};
+      const uint32_t faces4[4] = {g1, g2, g3, four ? face(t) : 0};
+      {
+        Group best;
+        if (four) {  // 4:1
+          const uint32_t cv[3] = {u, w, z};
+          const ChildSpec ch[3] = {cm, {y, w, z}, {x, z, u}};
+          offer(&best, cv, ch, 3, faces4, 4);
+        }
+        if (commit(&best) || regularOnly) return best.n > 0;
       }
-      if (regularOnly) return false;
-      const uint32_t faces[3] = {g1, g2, g3};
-      {  // 3:1, x splits (y, u)
-        const uint32_t cv[3] = {u, w, y};
-        const ChildSpec ch[2] = {cm, {x, y, u}};
-        if (merge(cv, ch, 2, faces, 3)) return true;
+      {
+        Group best;
+        {  // 3:1, x splits (y, u)
+          const uint32_t cv[3] = {u, w, y};
+          const ChildSpec ch[2] = {cm, {x, y, u}};
+          offer(&best, cv, ch, 2, faces3, 3);
+        }
+        {  // 3:1, y splits (w, x)
+          const uint32_t cv[3] = {u, w, x};
+          const ChildSpec ch[2] = {cm, {y, w, x}};
+          offer(&best, cv, ch, 2, faces3, 3);
+        }
+        if (commit(&best)) return true;
       }
-      {  // 3:1, y splits (w, x)
-        const uint32_t cv[3] = {u, w, x};
-        const ChildSpec ch[2] = {cm, {y, w, x}};
-        if (merge(cv, ch, 2, faces, 3)) return true;
-      }
-      if (open(t)) {  // swaps of two 1:2 faces over the 4:1 area, one diagonal flipped
-        const uint32_t z = apex(t);
-        const uint32_t faces4[4] = {g1, g2, g3, face(t)};
+      if (four) {  // swaps of two 1:2 faces over the 4:1 area, one diagonal flipped
+        Group best;
         {  // (u, w, y) and (z, u, y), x splits (z, u); u-y flipped into m-x
           const uint32_t cv[3] = {u, w, y}, second[3] = {z, u, y};
           const ChildSpec ch[2] = {cm, {x, z, u}};
-          if (merge(cv, ch, 2, faces4, 4, second, pairKey(u, y))) return true;
+          offer(&best, cv, ch, 2, faces4, 4, second, pairKey(u, y));
         }
         {  // (u, w, x) and (w, z, x), y splits (w, z); w-x flipped into m-y
           const uint32_t cv[3] = {u, w, x}, second[3] = {w, z, x};
           const ChildSpec ch[2] = {cm, {y, w, z}};
-          if (merge(cv, ch, 2, faces4, 4, second, pairKey(w, x))) return true;
+          offer(&best, cv, ch, 2, faces4, 4, second, pairKey(w, x));
         }
+        if (commit(&best)) return true;
       }
+      Group best;
       {  // swap: 1:2 (u, w, y) beside 1:1 (u, y, x), edge u-y flipped into m-x
         const uint32_t cv[3] = {u, w, y}, second[3] = {u, y, x};
-        if (merge(cv, &cm, 1, faces, 3, second, pairKey(u, y))) return true;
+        offer(&best, cv, &cm, 1, faces3, 3, second, pairKey(u, y));
       }
       {  // swap: 1:2 (u, w, x) beside 1:1 (x, w, y), edge w-x flipped into m-y
         const uint32_t cv[3] = {u, w, x}, second[3] = {x, w, y};
-        if (merge(cv, &cm, 1, faces, 3, second, pairKey(w, x))) return true;
+        offer(&best, cv, &cm, 1, faces3, 3, second, pairKey(w, x));
       }
-      return false;
+      return commit(&best);
     }
     if (k != 2 || regularOnly) return false;
     const uint32_t x = apex(in[0]);
     const uint32_t g1 = face(in[0]), g2 = face(in[1]);
-    {  // 3:1, x splits (w, r), r beyond x -> u
-      const int32_t t = across(prevHalfEdge(in[0]));
-      if (open(t)) {
-        const uint32_t r = apex(t);
-        const uint32_t cv[3] = {u, w, r};
-        const ChildSpec ch[2] = {cm, {x, w, r}};
-        const uint32_t faces[3] = {g1, g2, face(t)};
-        if (merge(cv, ch, 2, faces, 3)) return true;
+    {
+      Group best;
+      {  // 3:1, x splits (w, r), r beyond x -> u
+        const int32_t t = across(prevHalfEdge(in[0]));
+        if (open(t)) {
+          const uint32_t r = apex(t);
+          const uint32_t cv[3] = {u, w, r};
+          const ChildSpec ch[2] = {cm, {x, w, r}};
+          const uint32_t faces[3] = {g1, g2, face(t)};
+          offer(&best, cv, ch, 2, faces, 3);
+        }
       }
-    }
-    {  // 3:1, x splits (s, u), s beyond w -> x
-      const int32_t t = across(prevHalfEdge(in[1]));
-      if (open(t)) {
-        const uint32_t s = apex(t);
-        const uint32_t cv[3] = {u, w, s};
-        const ChildSpec ch[2] = {cm, {x, s, u}};
-        const uint32_t faces[3] = {g1, g2, face(t)};
-        if (merge(cv, ch, 2, faces, 3)) return true;
+      {  // 3:1, x splits (s, u), s beyond w -> x
+        const int32_t t = across(prevHalfEdge(in[1]));
+        if (open(t)) {
+          const uint32_t s = apex(t);
+          const uint32_t cv[3] = {u, w, s};
+          const ChildSpec ch[2] = {cm, {x, s, u}};
+          const uint32_t faces[3] = {g1, g2, face(t)};
+          offer(&best, cv, ch, 2, faces, 3);
+        }
       }
+      if (commit(&best)) return true;
     }
     const uint32_t cv[3] = {u, w, x};  // 2:1
     const uint32_t faces[2] = {g1, g2};
@@ -406,41 +464,49 @@ class Simplifier {
     const uint32_t f1 = face(h);
     const int32_t tn = across(nextHalfEdge(h));  // beyond w -> x
     const int32_t tp = across(prevHalfEdge(h));  // beyond x -> u
-    if (open(tn)) {  // 3:1, x splits (u, r), y splits (w, r)
-      const uint32_t y = apex(tn);
-      const int32_t t3 = across(prevHalfEdge(tn));
-      if (open(t3)) {
-        const uint32_t r = apex(t3);
-        const uint32_t cv[3] = {u, w, r};
-        const ChildSpec ch[2] = {{x, u, r}, {y, w, r}};
-        const uint32_t faces[3] = {f1, face(tn), face(t3)};
-        if (merge(cv, ch, 2, faces, 3)) return true;
+    {
+      Group best;
+      if (open(tn)) {  // 3:1, x splits (u, r), y splits (w, r)
+        const uint32_t y = apex(tn);
+        const int32_t t3 = across(prevHalfEdge(tn));
+        if (open(t3)) {
+          const uint32_t r = apex(t3);
+          const uint32_t cv[3] = {u, w, r};
+          const ChildSpec ch[2] = {{x, u, r}, {y, w, r}};
+          const uint32_t faces[3] = {f1, face(tn), face(t3)};
+          offer(&best, cv, ch, 2, faces, 3);
+        }
       }
-    }
-    if (open(tp)) {  // 3:1, x splits (w, r), y splits (u, r)
-      const uint32_t y = apex(tp);
-      const int32_t t3 = across(nextHalfEdge(tp));
-      if (open(t3)) {
-        const uint32_t r = apex(t3);
-        const uint32_t cv[3] = {u, w, r};
-        const ChildSpec ch[2] = {{x, w, r}, {y, u, r}};
-        const uint32_t faces[3] = {f1, face(tp), face(t3)};
-        if (merge(cv, ch, 2, faces, 3)) return true;
+      if (open(tp)) {  // 3:1, x splits (w, r), y splits (u, r)
+        const uint32_t y = apex(tp);
+        const int32_t t3 = across(nextHalfEdge(tp));
+        if (open(t3)) {
+          const uint32_t r = apex(t3);
+          const uint32_t cv[3] = {u, w, r};
+          const ChildSpec ch[2] = {{x, w, r}, {y, u, r}};
+          const uint32_t faces[3] = {f1, face(tp), face(t3)};
+          offer(&best, cv, ch, 2, faces, 3);
+        }
       }
+      if (commit(&best)) return true;
     }
-    if (open(tp)) {  // 2:1, x splits (w, r)
-      const uint32_t r = apex(tp);
-      const uint32_t cv[3] = {u, w, r};
-      const ChildSpec ch = {x, w, r};
-      const uint32_t faces[2] = {f1, face(tp)};
-      if (merge(cv, &ch, 1, faces, 2)) return true;
-    }
-    if (open(tn)) {  // 2:1, x splits (r, u)
-      const uint32_t r = apex(tn);
-      const uint32_t cv[3] = {u, w, r};
-      const ChildSpec ch = {x, r, u};
-      const uint32_t faces[2] = {f1, face(tn)};
-      if (merge(cv, &ch, 1, faces, 2)) return true;
+    {
+      Group best;
+      if (open(tp)) {  // 2:1, x splits (w, r)
+        const uint32_t r = apex(tp);
+        const uint32_t cv[3] = {u, w, r};
+        const ChildSpec ch = {x, w, r};
+        const uint32_t faces[2] = {f1, face(tp)};
+        offer(&best, cv, &ch, 1, faces, 2);
+      }
+      if (open(tn)) {  // 2:1, x splits (r, u)
+        const uint32_t r = apex(tn);
+        const uint32_t cv[3] = {u, w, r};
+        const ChildSpec ch = {x, r, u};
+        const uint32_t faces[2] = {f1, face(tn)};
+        offer(&best, cv, &ch, 1, faces, 2);
+      }
+      if (commit(&best)) return true;
     }
     const uint32_t cv[3] = {u, w, x};  // 1:1
     return merge(cv, nullptr, 0, &f1, 1);
@@ -608,6 +674,7 @@ class Simplifier {
   const Topology& topo_;
   const uint32_t n_;
   const uint32_t faceCount_;
+  const int32_t* pos_;  // grid positions, 3 per vertex: they only steer choices
   std::vector<uint8_t> state_;
   std::vector<uint32_t> parentA_, parentB_;
   std::vector<uint32_t> remaining_;  // uncovered faces around each vertex
@@ -618,7 +685,6 @@ class Simplifier {
   std::unordered_set<uint64_t> diagonals_;            // coarse edges flipped by the refinement
   bool dryRun_ = false;     // merge() only validates
   bool repairing_ = false;  // merge() skips the look-ahead
-  bool lookAhead_ = std::getenv("WM_NOLA") == nullptr;
   std::vector<Gate> regular_, split_, general_;  // 4:1 candidates, other split edges, the rest
   size_t regularHead_ = 0, splitHead_ = 0, generalHead_ = 0;
 };
@@ -626,8 +692,8 @@ class Simplifier {
 }  // namespace
 
 void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint32_t vertexCount,
-                   SimplifiedLevel* out) {
-  Simplifier s(fine, topo, vertexCount);
+                   const int32_t* positions, SimplifiedLevel* out) {
+  Simplifier s(fine, topo, vertexCount, positions);
   s.run(out);
 }
 

@@ -28,7 +28,9 @@ struct SimplifiedLevel {
 };
 
 // `fine` must be a valid oriented manifold (topo built from it with `vertexCount` vertices).
+// `positions` (3 grid coordinates per vertex) steer the choice between equally good merges
+// towards small wavelet details; the result is valid whatever they are.
 void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint32_t vertexCount,
-                   SimplifiedLevel* out);
+                   const int32_t* positions, SimplifiedLevel* out);
 
 }  // namespace wavemesh
