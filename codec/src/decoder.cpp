@@ -195,8 +195,10 @@ Status readInfo(const uint8_t* data, size_t size, StreamInfo* info) {
     if (!splitChunk(data + offset, static_cast<size_t>(l.chunkBytes), &parts))
       return corrupt(static_cast<int>(k), "bad sub-stream framing");
     LevelInfo li;
-    li.vertices = l.vertices;
-    li.triangles = l.triangles;
+    // The last level is the lossless mesh: its counts are after the side data.
+    const bool last = k + 1 == header.levels.size();
+    li.vertices = last ? header.fullVertices : l.vertices;
+    li.triangles = last ? header.fullTriangles : l.triangles;
     li.bytes = l.chunkBytes + (k == 0 ? offset : 0);
     for (const SubStream& p : parts) {
       if (p.kind == kBaseConnectivity || p.kind == kSideData || p.kind == kRefinement) li.connectivity_bits += 8 * p.size;
