@@ -236,24 +236,24 @@ void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGe
     residuals[b].resize(3 * count);
     for (size_t i = 0; i < 3 * count; ++i) residuals[b][i] = pos[3 * firstNew + i] - coarse[b][i];
   }
+  // Every combination, each evaluation stopping once it exceeds the best so far.
+  auto cost = [&](int p, int corr, uint64_t bound) {
+    const int family = p == kMidpoint ? 0 : 1;
+    uint64_t sum = 0;
+    for (size_t k = 0; k < count && sum < bound; ++k) {
+      int32_t q[3];
+      predict(g, pos, firstNew, k, p, corr, coarse[family], residuals[family], q);
+      for (int ax = 0; ax < 3; ++ax) sum += bitLength(static_cast<uint32_t>(std::abs(pos[3 * (firstNew + k) + ax] - q[ax])));
+    }
+    return sum;
+  };
   int bestPredictor = kMidpoint, bestCorrection = 0;
   uint64_t bestCost = UINT64_MAX;
-  for (int p = 0; p < kPredictorCount; ++p) {
-    const int family = p == kMidpoint ? 0 : 1;
+  for (int p = 0; p < kPredictorCount; ++p)
     for (int corr = 0; corr < kCorrectionCount; ++corr) {
-      uint64_t cost = 0;
-      for (size_t k = 0; k < count && cost < bestCost; ++k) {
-        int32_t q[3];
-        predict(g, pos, firstNew, k, p, corr, coarse[family], residuals[family], q);
-        for (int ax = 0; ax < 3; ++ax) cost += bitLength(static_cast<uint32_t>(std::abs(pos[3 * (firstNew + k) + ax] - q[ax])));
-      }
-      if (cost < bestCost) {
-        bestCost = cost;
-        bestPredictor = p;
-        bestCorrection = corr;
-      }
+      const uint64_t c = cost(p, corr, bestCost);
+      if (c < bestCost) bestCost = c, bestPredictor = p, bestCorrection = corr;
     }
-  }
   rc.encode(models.predictor[0], bestPredictor >> 1);
   rc.encode(models.predictor[1 + (bestPredictor >> 1)], bestPredictor & 1);
   rc.encode(models.correction[0], bestCorrection != 0);

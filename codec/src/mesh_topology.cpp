@@ -32,10 +32,16 @@ bool Topology::build(const std::vector<uint32_t>& tris, uint32_t vertexCount) {
   for (uint32_t a = 0; a < vertexCount; ++a) {
     const uint32_t begin = start[a], end = start[a + 1];
     // No directed edge may repeat: check the targets of a's outgoing half-edges are distinct.
-    targets.clear();
-    for (uint32_t i = begin; i < end; ++i) targets.push_back(to(byOrigin[i]));
-    std::sort(targets.begin(), targets.end());
-    if (std::adjacent_find(targets.begin(), targets.end()) != targets.end()) return false;
+    if (end - begin <= 16) {
+      for (uint32_t i = begin + 1; i < end; ++i)  // few neighbours: compare pairwise
+        for (uint32_t j = begin; j < i; ++j)
+          if (to(byOrigin[i]) == to(byOrigin[j])) return false;
+    } else {
+      targets.clear();
+      for (uint32_t i = begin; i < end; ++i) targets.push_back(to(byOrigin[i]));
+      std::sort(targets.begin(), targets.end());
+      if (std::adjacent_find(targets.begin(), targets.end()) != targets.end()) return false;
+    }
     for (uint32_t i = begin; i < end; ++i) {
       const int32_t h = byOrigin[i];
       const uint32_t b = to(h);

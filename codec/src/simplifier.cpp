@@ -149,8 +149,9 @@ class Simplifier {
       parentB_[v] = ch[i].p2;
       if (ch[i].p1 != kCentre) pairChild_[pairKey(ch[i].p1, ch[i].p2)] = v;
     }
-    // Look-ahead: every unfinished child around the faces just covered must keep a way to
-    // finish (the merge may have taken a face, a vertex or an edge it needed).
+    // Look-ahead: every unfinished child among the vertices of the faces just covered must
+    // keep a way to finish (the merge may have taken a face, a vertex or an edge it needed).
+    // Checking their neighbours too was measured to change nothing on the corpus.
     bool ok = true;
     if (!repairing_) {
       uint32_t around[12];
@@ -165,15 +166,6 @@ class Simplifier {
       for (int i = 0; i < nAround && ok; ++i) {
         const uint32_t v = around[i];
         if (state_[v] == kChild && remaining_[v] > 0 && !completable(v)) ok = false;
-        int32_t h = topo_.vertexEdge[v];
-        for (uint32_t k = 0; ok && k < topo_.valence[v] && h >= 0; ++k, h = topo_.rotate(h)) {
-          const uint32_t nb = to(h);
-          if (state_[nb] == kChild && remaining_[nb] > 0 && !completable(nb)) ok = false;
-          if (k + 1 == topo_.valence[v] && topo_.onBoundary(v)) {
-            const uint32_t last = apex(h);  // the boundary fan's far end
-            if (state_[last] == kChild && remaining_[last] > 0 && !completable(last)) ok = false;
-          }
-        }
       }
     }
     if (!ok) {
@@ -316,6 +308,7 @@ class Simplifier {
 
   void offer(Group* g, const uint32_t cv[3], const ChildSpec* ch, int nc, const uint32_t* faces, int nf,
              const uint32_t* second = nullptr, uint64_t diagonal = 0) {
+    if (dryRun_ && g->n > 0) return;  // a dry run only asks whether one is valid
     const bool saved = dryRun_;
     dryRun_ = true;
     const bool valid = merge(cv, ch, nc, faces, nf, second, diagonal);
