@@ -111,24 +111,35 @@ ManifoldCut cutToManifold(const uint32_t* indices, size_t triangleCount, uint32_
       }
       cornerVertex[c] = rootId[r];
     }
-    // Detect a directed edge of new vertices used twice.
-    std::vector<uint64_t> keys(halfEdges);
-    for (uint32_t h = 0; h < halfEdges; ++h)
-      keys[h] = (static_cast<uint64_t>(cornerVertex[h]) << 32) | cornerVertex[nextCorner(h)];
-    std::vector<uint32_t> byKey(halfEdges);
-    std::iota(byKey.begin(), byKey.end(), 0u);
-    std::sort(byKey.begin(), byKey.end(),
-              [&](uint32_t x, uint32_t y) { return keys[x] < keys[y]; });
+    // Detect a directed edge of new vertices used twice: bucket half-edges by origin, then
+    // compare the targets within each (small) bucket.
+    const uint32_t newCount = static_cast<uint32_t>(cut.original.size());
+    std::vector<uint32_t> first(newCount + 1, 0);
+    for (uint32_t h = 0; h < halfEdges; ++h) ++first[cornerVertex[h] + 1];
+    for (uint32_t v = 0; v < newCount; ++v) first[v + 1] += first[v];
+    std::vector<uint32_t> byOrigin(halfEdges);
+    {
+      std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+      for (uint32_t h = 0; h < halfEdges; ++h) byOrigin[fill[cornerVertex[h]]++] = h;
+    }
     bool changed = false;
-    for (uint32_t i = 1; i < halfEdges; ++i) {
-      if (keys[byKey[i]] != keys[byKey[i - 1]]) continue;
-      for (uint32_t h : {byKey[i], byKey[i - 1]}) {
-        const uint32_t g0 = group[h];
-        for (uint32_t k = g0; k < halfEdges && group[order[k]] == g0; ++k) {
-          if (mate[order[k]] >= 0) changed = true;
-          mate[order[k]] = -1;
-        }
+    auto cutEdgeOf = [&](uint32_t h) {
+      const uint32_t g0 = group[h];
+      for (uint32_t k = g0; k < halfEdges && group[order[k]] == g0; ++k) {
+        if (mate[order[k]] >= 0) changed = true;
+        mate[order[k]] = -1;
       }
+    };
+    std::vector<uint32_t> bucket;
+    for (uint32_t v = 0; v < newCount; ++v) {
+      bucket.assign(byOrigin.begin() + first[v], byOrigin.begin() + first[v + 1]);
+      auto target = [&](uint32_t h) { return cornerVertex[nextCorner(h)]; };
+      std::sort(bucket.begin(), bucket.end(), [&](uint32_t x, uint32_t y) { return target(x) < target(y); });
+      for (size_t i = 1; i < bucket.size(); ++i)
+        if (target(bucket[i]) == target(bucket[i - 1])) {
+          cutEdgeOf(bucket[i]);
+          cutEdgeOf(bucket[i - 1]);
+        }
     }
     if (!changed) break;
   }
