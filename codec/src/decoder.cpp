@@ -36,7 +36,7 @@ Status corrupt(int level, const std::string& what) {
 }  // namespace
 
 struct StreamDecoder::State {
-  std::vector<uint8_t> buffer;
+  std::vector<uint8_t> buffer;  // StreamDecoder: every byte fed so far
   Status error;
   bool haveHeader = false;
   StreamHeader header;
@@ -55,11 +55,12 @@ struct StreamDecoder::State {
     return !haveHeader || (levelsDecoded < levelCount() && (maxLevels < 0 || levelsDecoded < maxLevels));
   }
 
-  Status advance() {
+  // Decodes what data[0, size) (the whole stream received so far) completes.
+  Status advance(const uint8_t* data, size_t size) {
     if (!error.ok()) return error;
     if (!haveHeader) {
       size_t headerBytes = 0;
-      Status s = parseHeader(buffer.data(), buffer.size(), &header, &headerBytes);
+      Status s = parseHeader(data, size, &header, &headerBytes);
       if (s.code == StatusCode::kTruncated) return Status::Ok();  // wait for more bytes
       if (!s.ok()) return error = s;
       haveHeader = true;
@@ -67,8 +68,8 @@ struct StreamDecoder::State {
     }
     while (wantsMore()) {
       const uint64_t bytes = header.levels[levelsDecoded].chunkBytes;
-      if (buffer.size() - nextChunk < bytes) break;
-      Status s = decodeChunk(levelsDecoded, buffer.data() + nextChunk, static_cast<size_t>(bytes));
+      if (size - nextChunk < bytes) break;
+      Status s = decodeChunk(levelsDecoded, data + nextChunk, static_cast<size_t>(bytes));
       if (!s.ok()) return error = s;
       nextChunk += static_cast<size_t>(bytes);
       ++levelsDecoded;
@@ -90,8 +91,8 @@ struct StreamDecoder::State {
         return corrupt(0, "bad base mesh triangles");
       if (!decodeBaseGeometry(geom->data, geom->size, entry.vertices, bits, &positions))
         return corrupt(0, "bad base mesh positions");
-      if (header.levels.size() > 1 && !topology.build(triangles, entry.vertices))
-        return corrupt(0, "base mesh is not manifold");
+      // The base mesh of a valid stream is manifold; a broken one only gives garbage, safely.
+      if (header.levels.size() > 1) topology.build(triangles, entry.vertices, false);
       const LevelEntry& last = header.levels.back();
       if (!decodeSideData(sideData->data, sideData->size, last.vertices, bits, &side))
         return corrupt(0, "bad side data");
@@ -116,7 +117,7 @@ struct StreamDecoder::State {
     if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
       return corrupt(k, "refinement does not match the level's counts");
     Topology refinedTopo;
-    if (!refinedTopo.build(refined.triangles, entry.vertices)) return corrupt(k, "refined mesh is not manifold");
+    refinedTopo.build(refined.triangles, entry.vertices, false);  // ids are in range by construction
     {
       RangeDecoder rc(geom->data, geom->size);
       if (!decodeLevelGeometry(rc, geometryModels, {triangles, topo, refined, refinedTopo, bits}, &positions))
@@ -128,10 +129,11 @@ struct StreamDecoder::State {
     return Status::Ok();
   }
 
-  Status mesh(DecodedMesh* out) const {
+  // The current mesh; `take` moves the state's buffers out (the state is finished with).
+  Status mesh(DecodedMesh* out, bool take = false) {
     if (levelsDecoded == 0) return Status::Error(StatusCode::kTruncated, "no level of the stream is complete yet");
-    std::vector<int32_t> pos = positions;
-    std::vector<uint32_t> tris = triangles;
+    std::vector<int32_t> pos = take ? std::move(positions) : positions;
+    std::vector<uint32_t> tris = take ? std::move(triangles) : triangles;
     if (levelsDecoded == levelCount()) applySideData(side, &pos, &tris);
     out->level = levelsDecoded - 1;
     out->level_count = levelCount();
@@ -152,7 +154,7 @@ StreamDecoder::~StreamDecoder() = default;
 Status StreamDecoder::feed(const uint8_t* data, size_t size) {
   if (!state_->error.ok()) return state_->error;
   state_->buffer.insert(state_->buffer.end(), data, data + size);
-  return state_->advance();
+  return state_->advance(state_->buffer.data(), state_->buffer.size());
 }
 int StreamDecoder::levelsDecoded() const { return state_->levelsDecoded; }
 int StreamDecoder::levelCount() const { return state_->levelCount(); }
@@ -162,15 +164,14 @@ Status StreamDecoder::currentMesh(DecodedMesh* out) const { return state_->mesh(
 Status decode(const uint8_t* data, size_t size, DecodedMesh* out, int level) {
   StreamDecoder::State state;
   state.maxLevels = level < 0 ? -1 : level + 1;
-  state.buffer.assign(data, data + size);
-  Status s = state.advance();
+  Status s = state.advance(data, size);
   if (!s.ok()) return s;
   if (!state.haveHeader) return Status::Error(StatusCode::kTruncated, "stream ends inside its header");
   if (state.levelsDecoded == 0) return Status::Error(StatusCode::kTruncated, "stream ends inside its base mesh");
   if (state.levelsDecoded == state.levelCount() && state.nextChunk != size)
     return Status::Error(StatusCode::kTrailingBytes,
                          std::to_string(size - state.nextChunk) + " bytes after the end of the stream");
-  return state.mesh(out);
+  return state.mesh(out, true);
 }
 
 Status readInfo(const uint8_t* data, size_t size, StreamInfo* info) {

@@ -11,21 +11,24 @@
 
 namespace wavemesh {
 
-// Probability that the next bit is 0, in 1/65536, adapting faster while young.
+// Probability that the next bit is 0, in 1/65536, adapting faster while young: the rate is
+// 1/16 for the first 24 updates, 1/32 until 96, 1/64 until 400, then 1/128.
 struct BitModel {
   uint16_t p0 = 32768;
-  uint16_t seen = 0;
+  uint8_t shift = 4;
+  uint16_t countdown = 24;  // updates left at this rate
 
   void update(int bit) {
-    // Start with a fast rate (1/16) and slow down to 1/128 as evidence accumulates.
-    const int shift = seen < 24 ? 4 : seen < 96 ? 5 : seen < 400 ? 6 : 7;
-    if (seen < 65535) ++seen;
     if (bit) {
       p0 -= p0 >> shift;
       if (p0 < kMin) p0 = kMin;
     } else {
       p0 += (65536 - p0) >> shift;
       if (p0 > kMax) p0 = kMax;
+    }
+    if (shift < 7 && --countdown == 0) {
+      ++shift;
+      countdown = shift == 5 ? 72 : 304;
     }
   }
   static constexpr uint16_t kMin = 48;

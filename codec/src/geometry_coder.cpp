@@ -74,12 +74,13 @@ bool neighbourCentroid(const LevelGeometry& g, const std::vector<int32_t>& pos, 
     ++count;
   };
   int32_t h = first;
+  uint32_t steps = 0;
   do {
     add(tri[nextHalfEdge(h)]);
     const int32_t next = ft.rotate(h);
     if (next < 0) add(tri[prevHalfEdge(h)]);  // the far end of a boundary fan
     h = next;
-  } while (h >= 0 && h != first);
+  } while (h >= 0 && h != first && ++steps < ft.valence[m]);
   if (count == 0) return false;
   for (int ax = 0; ax < 3; ++ax) out[ax] = floorDiv(2 * sum[ax] + count, 2 * count);
   return true;
@@ -95,6 +96,7 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
   int64_t sum[3] = {0, 0, 0};
   int64_t count = 0;
   int32_t h = first;
+  uint32_t steps = 0;
   do {
     const uint32_t p = tri[nextHalfEdge(h)], q = tri[prevHalfEdge(h)];
     const int32_t t = ft.twin[nextHalfEdge(h)];  // across p -> q
@@ -106,7 +108,7 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
       }
     }
     h = ft.rotate(h);
-  } while (h >= 0 && h != first);
+  } while (h >= 0 && h != first && ++steps < ft.valence[m]);
   if (count == 0) return false;
   for (int ax = 0; ax < 3; ++ax) out[ax] = floorDiv(2 * sum[ax] + count, 2 * count);
   return true;

@@ -19,10 +19,12 @@ struct Topology {
                                     // the vertex is on a boundary), -1 if isolated
   std::vector<uint32_t> valence;    // incident faces per vertex
 
-  // Builds the adjacency. Returns false when the triangles are not an oriented manifold: a
-  // directed edge used twice, a repeated vertex in a face, an id out of range, or a vertex
-  // whose faces form more than one fan.
-  bool build(const std::vector<uint32_t>& tris, uint32_t vertexCount);
+  // Builds the adjacency. Returns false on an id out of range and, when `validate`, when the
+  // triangles are not an oriented manifold: a directed edge used twice, a repeated vertex in
+  // a face, or a vertex whose faces form more than one fan. Without validation (the
+  // decoder's refined meshes, manifold by construction) the adjacency of a broken mesh is
+  // still in range but walks around a vertex must be bounded by its valence.
+  bool build(const std::vector<uint32_t>& tris, uint32_t vertexCount, bool validate = true);
 
   uint32_t from(int32_t h) const { return (*triangles)[h]; }
   uint32_t to(int32_t h) const { return (*triangles)[nextHalfEdge(h)]; }
@@ -30,7 +32,7 @@ struct Topology {
   // Next outgoing half-edge around from(h), turning towards the face before h's face.
   // -1 at a boundary.
   int32_t rotate(int32_t h) const { return twin[prevHalfEdge(h)]; }
-  // The half-edge a -> b, or -1. Costs the valence of a.
+  // The half-edge a -> b, or -1. Costs at most the valence of a.
   int32_t find(uint32_t a, uint32_t b) const;
 };
 

@@ -132,7 +132,12 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     }
   }
 
-  auto emit = [&](uint32_t a, uint32_t b, uint32_t c) { out->triangles.insert(out->triangles.end(), {a, b, c}); };
+  out->triangles.reserve(halfEdges * 4);
+  auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
+    out->triangles.push_back(a);
+    out->triangles.push_back(b);
+    out->triangles.push_back(c);
+  };
   std::vector<uint32_t> firstSub(faceCount);  // first fine face of each coarse face
   std::vector<uint8_t> splitCount(faceCount);
   for (size_t f = 0; f < halfEdges; f += 3) {
