@@ -111,7 +111,7 @@ struct StreamDecoder::State {
     {
       RangeDecoder rc(conn->data, conn->size);
       DecoderSymbols symbols{rc};
-      if (!refine(triangles, topo, coarseVertices, refinementModels, symbols, &refined))
+      if (!refine(triangles, topo, coarseVertices, positions, refinementModels, symbols, &refined))
         return corrupt(k, "refinement exceeds the decoder limits");
     }
     if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
@@ -163,7 +163,7 @@ Status StreamDecoder::currentMesh(DecodedMesh* out) const { return state_->mesh(
 
 Status decode(const uint8_t* data, size_t size, DecodedMesh* out, int level) {
   StreamDecoder::State state;
-  state.maxLevels = level < 0 ? -1 : level + 1;
+  state.maxLevels = level < 0 || level >= static_cast<int>(kMaxLevels) ? -1 : level + 1;
   Status s = state.advance(data, size);
   if (!s.ok()) return s;
   if (!state.haveHeader) return Status::Error(StatusCode::kTruncated, "stream ends inside its header");

@@ -209,7 +209,7 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
       RangeEncoder rc(&conn);
       EncoderSymbols symbols{rc, current, w->decToGlobal, level, fineTopo, globalToFine,
                              level.childOf.size() == edgeCount(topo) && level.centreOf.empty()};
-      ok = refine(current, topo, coarseVertices, refinementModels, symbols, &refined);
+      ok = refine(current, topo, coarseVertices, pos, refinementModels, symbols, &refined);
       ok = ok && sameMesh(refined.triangles, w->decToGlobal, globalToFine, fineLocal, fineTopo);
       rc.finish();
     }

@@ -32,9 +32,9 @@
 namespace wavemesh {
 
 struct RefinementModels {
-  // Split-bit context: (edges of the face known, of which split) x the same for the face
-  // across the edge, or a boundary edge.
-  static constexpr int kSplitContexts = 6 * 7;
+  // Split-bit context: (edges of the face known, of which split) x length rank of the edge
+  // in its face x its rank in the face across (or a boundary edge).
+  static constexpr int kSplitContexts = 6 * 3 * 4;
   BitModel regular;
   BitModel split[kSplitContexts];
   BitModel centre;
@@ -65,9 +65,26 @@ struct RefinedLevel {
 //   int flip(BitModel&, const uint32_t* edges, int count) -- is one of the `count`
 //                                             candidate edges (2 ids each) flipped?
 //   int side(BitModel&, const uint32_t* edges)  -- 1 if the first of the two is the one
+// Squared length of the edge of half-edge h.
+inline int64_t squaredLength(const std::vector<uint32_t>& tri, const std::vector<int32_t>& pos, int32_t h) {
+  const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
+  int64_t s = 0;
+  for (int ax = 0; ax < 3; ++ax) {
+    const int64_t d = int64_t{pos[3 * a + ax]} - pos[3 * b + ax];
+    s += d * d;
+  }
+  return s;
+}
+
+// How many edges of h's face are strictly shorter than h's edge (0, 1 or 2).
+inline int lengthRank(const std::vector<uint32_t>& tri, const std::vector<int32_t>& pos, int32_t h) {
+  const int64_t l = squaredLength(tri, pos, h);
+  return (squaredLength(tri, pos, nextHalfEdge(h)) < l) + (squaredLength(tri, pos, prevHalfEdge(h)) < l);
+}
+
 template <class Symbols>
 bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
-            RefinementModels& models, Symbols& symbols, RefinedLevel* out) {
+            const std::vector<int32_t>& positions, RefinementModels& models, Symbols& symbols, RefinedLevel* out) {
   const size_t halfEdges = coarse.size();
   std::vector<int32_t> mid(halfEdges, -1);  // new vertex on each half-edge's edge, or -1
   out->triangles.clear();
@@ -86,24 +103,22 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       }
       int bit = 1;
       if (!out->regular) {
-        // Context: how many edges of this face, and of the face across, are already known
-        // and how many of those are split.
-        auto known = [&](size_t face, int skip, int* decided, int* splits) {
-          for (int j = 0; j < 3; ++j) {
-            if (j == skip) continue;
-            const int32_t g = static_cast<int32_t>(face) + j;
-            const int32_t gt = topo.twin[g];
-            // Known: visited already, i.e. g itself was passed, or its twin was.
-            const bool passed = g < h || (gt >= 0 && gt < h);
-            if (!passed) continue;
-            ++*decided;
-            *splits += mid[g] >= 0 || (gt >= 0 && mid[gt] >= 0);
+        // Context: how many edges of this face are already known and how many of those are
+        // split, and how long the edge is among the edges of its face and of the face
+        // across (the long edges of a coarse face are the ones that were split).
+        int decided = 0, splits = 0;
+        for (int j = 0; j < 3; ++j) {
+          if (j == i) continue;
+          const int32_t g = static_cast<int32_t>(f) + j;
+          const int32_t gt = topo.twin[g];
+          if (g < h || (gt >= 0 && gt < h)) {  // visited already
+            ++decided;
+            splits += mid[g] >= 0 || (gt >= 0 && mid[gt] >= 0);
           }
-        };
-        int decided = 0, splits = 0, tDecided = 0, tSplits = 0;
-        known(f, i, &decided, &splits);
-        if (t >= 0) known(static_cast<size_t>(t) / 3 * 3, t % 3, &tDecided, &tSplits);
-        const int ctx = ((decided * (decided + 1) / 2 + splits) * 7 + (t < 0 ? 6 : tDecided * (tDecided + 1) / 2 + tSplits));
+        }
+        const int rank = lengthRank(coarse, positions, h);
+        const int rankAcross = t < 0 ? 3 : lengthRank(coarse, positions, t);
+        const int ctx = ((decided * (decided + 1) / 2 + splits) * 3 + rank) * 4 + rankAcross;
         bit = symbols.split(models.split[ctx], coarse[h], coarse[nextHalfEdge(h)]);
       }
       if (bit) {
