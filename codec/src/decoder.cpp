@@ -116,15 +116,13 @@ struct StreamDecoder::State {
     }
     if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
       return corrupt(k, "refinement does not match the level's counts");
-    Topology refinedTopo;
-    refinedTopo.build(refined.triangles, entry.vertices, false);  // ids are in range by construction
     {
       RangeDecoder rc(geom->data, geom->size);
-      if (!decodeLevelGeometry(rc, geometryModels, {triangles, topo, refined, refinedTopo, bits}, &positions))
+      if (!decodeLevelGeometry(rc, geometryModels, {triangles, topo, refined, refined.topology, bits}, &positions))
         return corrupt(k, "position outside the grid");
     }
     triangles = std::move(refined.triangles);
-    topology = std::move(refinedTopo);
+    topology = std::move(refined.topology);
     topology.triangles = &triangles;
     return Status::Ok();
   }

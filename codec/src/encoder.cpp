@@ -220,14 +220,9 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
     }
     for (size_t k = coarseVertices; k < w->decToGlobal.size(); ++k)
       pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
-    Topology refinedTopo;
-    if (!refinedTopo.build(refined.triangles, static_cast<uint32_t>(w->decToGlobal.size()))) {
-      w->failedLevel = i;
-      return;
-    }
     {
       RangeEncoder rc(&geom);
-      encodeLevelGeometry(rc, geometryModels, {current, topo, refined, refinedTopo, bits}, pos);
+      encodeLevelGeometry(rc, geometryModels, {current, topo, refined, refined.topology, bits}, pos);
       rc.finish();
     }
     std::vector<uint8_t> chunk;
@@ -237,7 +232,7 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
                           static_cast<uint32_t>(refined.triangles.size() / 3)});
     w->chunks.push_back(std::move(chunk));
     current = std::move(refined.triangles);
-    topo = std::move(refinedTopo);
+    topo = std::move(refined.topology);
     topo.triangles = &current;
     if (progress) progress(0.5 + 0.5 * (levels.size() - i) / levels.size());
   }

@@ -45,6 +45,8 @@ struct RefinementModels {
 
 struct RefinedLevel {
   std::vector<uint32_t> triangles;    // the finer mesh
+  Topology topology;                  // its adjacency (derived from the refinement, not
+                                      // searched for); rebind .triangles after moving
   std::vector<int32_t> splitEdge;     // per edge vertex: the coarse half-edge it splits
   std::vector<uint32_t> centreFace;   // per centre vertex (numbered after the edge vertices)
   std::vector<int32_t> edgeVertex;    // per coarse half-edge: the vertex splitting it, or -1
@@ -195,6 +197,54 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     }
   }
 
+  // Adjacency of the finer mesh, from the structure of the refinement: inside a coarse face
+  // its sub-faces meet along their shared edges; across a coarse edge the fine half-edges
+  // running along it (one, or two halves around its new vertex) meet those of the face across.
+  const size_t fineHalfEdges = out->triangles.size();
+  std::vector<int32_t>& twin = out->topology.twin;
+  twin.assign(fineHalfEdges, -1);
+  {
+    std::vector<int32_t> along(2 * halfEdges, -1);  // per coarse half-edge: its fine halves
+    const std::vector<uint32_t>& ft = out->triangles;
+    for (size_t f = 0; f < faceCount; ++f) {
+      const uint32_t* v = &coarse[3 * f];
+      const int32_t begin = static_cast<int32_t>(3 * firstSub[f]);
+      const int32_t end = f + 1 < faceCount ? static_cast<int32_t>(3 * firstSub[f + 1]) : static_cast<int32_t>(fineHalfEdges);
+      for (int32_t e = begin; e < end; ++e) {
+        const uint32_t x = ft[e], y = ft[nextHalfEdge(e)];
+        bool onEdge = false;
+        for (int i = 0; i < 3 && !onEdge; ++i) {
+          const uint32_t a = v[i], b = v[(i + 1) % 3];
+          const int32_t m = mid[3 * f + i];
+          if (x == a && y == (m >= 0 ? static_cast<uint32_t>(m) : b)) along[2 * (3 * f + i)] = e, onEdge = true;
+          else if (m >= 0 && x == static_cast<uint32_t>(m) && y == b) along[2 * (3 * f + i) + 1] = e, onEdge = true;
+        }
+        if (onEdge) continue;
+        for (int32_t g = begin; g < e; ++g)  // an interior edge: its mate is in this face
+          if (twin[g] < 0 && ft[g] == y && ft[nextHalfEdge(g)] == x) {
+            twin[g] = e;
+            twin[e] = g;
+            break;
+          }
+      }
+    }
+    auto link = [&](int32_t a, int32_t b) {
+      if (a < 0 || b < 0) return;
+      twin[a] = b;
+      twin[b] = a;
+    };
+    for (size_t h = 0; h < halfEdges; ++h) {
+      const int32_t t = topo.twin[h];
+      if (t < static_cast<int32_t>(h)) continue;  // boundary, or done from the twin
+      if (mid[h] < 0) {
+        link(along[2 * h], along[2 * t]);
+      } else {
+        link(along[2 * h], along[2 * t + 1]);
+        link(along[2 * h + 1], along[2 * t]);
+      }
+    }
+  }
+
   // Edge flips.
   std::vector<uint8_t> involved(faceCount, 0);
   for (size_t f = 0; f < faceCount; ++f) involved[f] = centre[f] >= 0;  // a split face never flips
@@ -236,10 +286,34 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     involved[f] = involved[g] = 1;
     uint32_t* t1 = &out->triangles[3 * f1];
     uint32_t* t2 = &out->triangles[3 * f2];
-    const uint32_t p = t1[0] != a && t1[0] != b ? t1[0] : t1[1] != a && t1[1] != b ? t1[1] : t1[2];
-    const uint32_t q = t2[0] != a && t2[0] != b ? t2[0] : t2[1] != a && t2[1] != b ? t2[1] : t2[2];
-    t1[0] = a, t1[1] = q, t1[2] = p;
-    t2[0] = q, t2[1] = b, t2[2] = p;
+    // t1 = (a, b, p) and t2 = (b, a, q) up to rotation; k1, k2: the corners of a and b.
+    const int k1 = t1[0] == a ? 0 : t1[1] == a ? 1 : 2, k2 = t2[0] == b ? 0 : t2[1] == b ? 1 : 2;
+    const int32_t e1 = static_cast<int32_t>(3 * f1), e2 = static_cast<int32_t>(3 * f2);
+    const int32_t bp = twin[e1 + (k1 + 1) % 3], pa = twin[e1 + (k1 + 2) % 3];  // outside t1
+    const int32_t aq = twin[e2 + (k2 + 1) % 3], qb = twin[e2 + (k2 + 2) % 3];  // outside t2
+    const uint32_t p = t1[(k1 + 2) % 3], q = t2[(k2 + 2) % 3];
+    t1[0] = a, t1[1] = q, t1[2] = p;  // a->q, q->p, p->a
+    t2[0] = q, t2[1] = b, t2[2] = p;  // q->b, b->p, p->q
+    auto relink = [&](int32_t x, int32_t y) {
+      twin[x] = y;
+      if (y >= 0) twin[y] = x;
+    };
+    relink(e1, aq);
+    relink(e1 + 2, pa);
+    relink(e2, qb);
+    relink(e2 + 1, bp);
+    relink(e1 + 1, e2 + 2);
+  }
+
+  // Valence and one outgoing half-edge per vertex (the boundary one if any, else the first).
+  Topology& fine = out->topology;
+  fine.triangles = &out->triangles;
+  fine.valence.assign(next, 0);
+  fine.vertexEdge.assign(next, -1);
+  for (size_t e = 0; e < fineHalfEdges; ++e) {
+    const uint32_t v = out->triangles[e];
+    ++fine.valence[v];
+    if (twin[e] < 0 || fine.vertexEdge[v] < 0) fine.vertexEdge[v] = static_cast<int32_t>(e);
   }
   return true;
 }

@@ -1,0 +1,62 @@
+// The refinement derives the adjacency of the finer mesh from its own structure instead of
+// searching for it (decoder speed). It must be exactly what a search finds: checked on
+// random refinements (random split, centre, diagonal and flip symbols) of generated meshes.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "../codec/src/mesh_topology.h"
+#include "../codec/src/refinement.h"
+#include "mesh_generators.h"
+
+namespace {
+
+// Answers every refinement symbol at random.
+struct RandomSymbols {
+  std::mt19937* rng;
+  unsigned percent;  // chance of a 1, except for the regular flag (always 0)
+  int coin() { return static_cast<int>((*rng)() % 100 < percent); }
+  int regular(wavemesh::BitModel&) { return 0; }
+  int split(wavemesh::BitModel&, uint32_t, uint32_t) { return coin(); }
+  void newVertex(uint32_t, int32_t) {}
+  int centre(wavemesh::BitModel&, const uint32_t*) { return coin(); }
+  void newCentre(uint32_t, const uint32_t*) {}
+  int diagonal(wavemesh::BitModel&, uint32_t, uint32_t, uint32_t, uint32_t) { return coin(); }
+  int flip(wavemesh::BitModel&, const uint32_t*, int) { return coin(); }
+  int side(wavemesh::BitModel&, const uint32_t*) { return coin(); }
+};
+
+TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
+  const std::vector<wavemesh::Mesh> meshes = {wavemesh_test::randomIrregular(800, 3), wavemesh_test::torusWithHole(16, 10, 3, 2),
+                                              wavemesh_test::openGrid(12, 9), wavemesh_test::loopSubdividedIcosahedron(2)};
+  std::mt19937 rng(20261212);
+  int compared = 0;
+  for (const wavemesh::Mesh& mesh : meshes) {
+    const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
+    wavemesh::Topology coarse;
+    ASSERT_TRUE(coarse.build(mesh.indices, vertices));
+    std::vector<int32_t> positions(3 * vertices);
+    for (size_t i = 0; i < positions.size(); ++i) positions[i] = static_cast<int32_t>(mesh.positions[i] * 1000);
+    for (unsigned percent : {10u, 40u, 80u}) {
+      for (int round = 0; round < 5; ++round) {
+        wavemesh::RefinementModels models;
+        RandomSymbols symbols{&rng, percent};
+        wavemesh::RefinedLevel refined;
+        ASSERT_TRUE(wavemesh::refine(mesh.indices, coarse, vertices, positions, models, symbols, &refined));
+        const uint32_t fineVertices = vertices + static_cast<uint32_t>(refined.splitEdge.size() + refined.centreFace.size());
+        wavemesh::Topology searched;
+        // Random flips can make a non-manifold mesh (a flipped edge that already exists);
+        // the encoder never writes those, so only manifold results are compared.
+        if (!searched.build(refined.triangles, fineVertices)) continue;
+        ++compared;
+        ASSERT_EQ(refined.topology.twin, searched.twin);
+        ASSERT_EQ(refined.topology.valence, searched.valence);
+        ASSERT_EQ(refined.topology.vertexEdge, searched.vertexEdge);
+      }
+    }
+  }
+  EXPECT_GT(compared, 30);  // most random refinements are manifold
+}
+
+}  // namespace
