@@ -78,10 +78,11 @@ inline int64_t squaredLength(const std::vector<uint32_t>& tri, const std::vector
   return s;
 }
 
-// How many edges of h's face are strictly shorter than h's edge (0, 1 or 2).
-inline int lengthRank(const std::vector<uint32_t>& tri, const std::vector<int32_t>& pos, int32_t h) {
-  const int64_t l = squaredLength(tri, pos, h);
-  return (squaredLength(tri, pos, nextHalfEdge(h)) < l) + (squaredLength(tri, pos, prevHalfEdge(h)) < l);
+// How many edges of h's face are strictly shorter than h's edge (0, 1 or 2), from the
+// squared length of every half-edge.
+inline int lengthRank(const std::vector<int64_t>& lengths, int32_t h) {
+  const int64_t l = lengths[h];
+  return (lengths[nextHalfEdge(h)] < l) + (lengths[prevHalfEdge(h)] < l);
 }
 
 template <class Symbols>
@@ -95,6 +96,11 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   out->regular = symbols.regular(models.regular) != 0;
 
   uint32_t next = vertexCount;
+  std::vector<int64_t> lengths;
+  if (!out->regular) {
+    lengths.resize(halfEdges);
+    for (size_t h = 0; h < halfEdges; ++h) lengths[h] = squaredLength(coarse, positions, static_cast<int32_t>(h));
+  }
   for (size_t f = 0; f < halfEdges; f += 3) {
     for (int i = 0; i < 3; ++i) {
       const int32_t h = static_cast<int32_t>(f) + i;
@@ -118,8 +124,8 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
             splits += mid[g] >= 0 || (gt >= 0 && mid[gt] >= 0);
           }
         }
-        const int rank = lengthRank(coarse, positions, h);
-        const int rankAcross = t < 0 ? 3 : lengthRank(coarse, positions, t);
+        const int rank = lengthRank(lengths, h);
+        const int rankAcross = t < 0 ? 3 : lengthRank(lengths, t);
         const int ctx = ((decided * (decided + 1) / 2 + splits) * 3 + rank) * 4 + rankAcross;
         bit = symbols.split(models.split[ctx], coarse[h], coarse[nextHalfEdge(h)]);
       }
@@ -149,11 +155,26 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     }
   }
 
+  // The finer mesh and its adjacency, from the structure of each refinement pattern: the
+  // sub-faces of a coarse face meet along known edges, and across a coarse edge the fine
+  // half-edges running along it (one, or two halves around its new vertex) meet those of the
+  // face across. along[2h + part] is the fine half-edge on part 0 (from the start of coarse
+  // half-edge h to its new vertex, or to its end) or part 1 (new vertex to end).
   out->triangles.reserve(halfEdges * 4);
+  std::vector<int32_t>& twin = out->topology.twin;
+  twin.clear();
+  twin.reserve(halfEdges * 4);
+  std::vector<int32_t> along(2 * halfEdges, -1);
   auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
     out->triangles.push_back(a);
     out->triangles.push_back(b);
     out->triangles.push_back(c);
+    twin.insert(twin.end(), 3, -1);
+    return static_cast<int32_t>(out->triangles.size() - 3);  // its first half-edge
+  };
+  auto link = [&](int32_t a, int32_t b) {
+    twin[a] = b;
+    twin[b] = a;
   };
   std::vector<uint32_t> firstSub(faceCount);  // first fine face of each coarse face
   std::vector<uint8_t> splitCount(faceCount);
@@ -162,88 +183,66 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     splitCount[f / 3] = static_cast<uint8_t>((mid[f] >= 0) + (mid[f + 1] >= 0) + (mid[f + 2] >= 0));
     const uint32_t v[3] = {coarse[f], coarse[f + 1], coarse[f + 2]};
     const int32_t m[3] = {mid[f], mid[f + 1], mid[f + 2]};  // m[i] on edge v[i] v[i+1]
-    const int splits = (m[0] >= 0) + (m[1] >= 0) + (m[2] >= 0);
+    const int splits = splitCount[f / 3];
+    int32_t* al = &along[2 * f];  // al[2i + part]: along coarse edge i of this face
     if (out->triangles.size() / 3 + 4 > kMaxTriangles) return false;
     if (splits == 0 && centre[f / 3] >= 0) {
       const uint32_t c = static_cast<uint32_t>(centre[f / 3]);
-      emit(v[0], v[1], c);
-      emit(v[1], v[2], c);
-      emit(v[2], v[0], c);
+      const int32_t s0 = emit(v[0], v[1], c), s1 = emit(v[1], v[2], c), s2 = emit(v[2], v[0], c);
+      al[0] = s0, al[2] = s1, al[4] = s2;
+      link(s0 + 1, s1 + 2);
+      link(s1 + 1, s2 + 2);
+      link(s2 + 1, s0 + 2);
     } else if (splits == 0) {
-      emit(v[0], v[1], v[2]);
+      const int32_t s0 = emit(v[0], v[1], v[2]);
+      al[0] = s0, al[2] = s0 + 1, al[4] = s0 + 2;
     } else if (splits == 3) {
       const uint32_t m01 = m[0], m12 = m[1], m20 = m[2];
-      emit(v[0], m01, m20);
-      emit(m01, v[1], m12);
-      emit(m20, m12, v[2]);
-      emit(m01, m12, m20);
+      const int32_t s0 = emit(v[0], m01, m20), s1 = emit(m01, v[1], m12), s2 = emit(m20, m12, v[2]),
+                    s3 = emit(m01, m12, m20);
+      al[0] = s0, al[1] = s1, al[2] = s1 + 1, al[3] = s2 + 1, al[4] = s2 + 2, al[5] = s0 + 2;
+      link(s0 + 1, s3 + 2);
+      link(s1 + 2, s3);
+      link(s2, s3 + 1);
     } else if (splits == 1) {
       const int i = m[0] >= 0 ? 0 : m[1] >= 0 ? 1 : 2;  // split edge v1 v2 = v[i] v[i+1]
-      const uint32_t v1 = v[i], v2 = v[(i + 1) % 3], v3 = v[(i + 2) % 3], mm = m[i];
-      emit(v1, mm, v3);
-      emit(mm, v2, v3);
+      const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+      const uint32_t v1 = v[i], v2 = v[i1], v3 = v[i2], mm = m[i];
+      const int32_t s0 = emit(v1, mm, v3), s1 = emit(mm, v2, v3);
+      al[2 * i] = s0, al[2 * i + 1] = s1, al[2 * i1] = s1 + 1, al[2 * i2] = s0 + 2;
+      link(s0 + 1, s1 + 2);
     } else {
       const int i = m[0] < 0 ? 0 : m[1] < 0 ? 1 : 2;  // unsplit edge v1 v2 = v[i] v[i+1]
-      const uint32_t v1 = v[i], v2 = v[(i + 1) % 3], v3 = v[(i + 2) % 3];
-      const uint32_t m13 = m[(i + 2) % 3], m23 = m[(i + 1) % 3];
-      emit(v3, m13, m23);
+      const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+      const uint32_t v1 = v[i], v2 = v[i1], v3 = v[i2];
+      const uint32_t m13 = m[i2], m23 = m[i1];
+      const int32_t s0 = emit(v3, m13, m23);  // v3->m13, m13->m23, m23->v3
+      al[2 * i2] = s0, al[2 * i1 + 1] = s0 + 2;
       if (symbols.diagonal(models.diagonal, v1, v2, m13, m23) == 0) {
-        emit(v1, v2, m13);
-        emit(m23, m13, v2);
+        const int32_t s1 = emit(v1, v2, m13), s2 = emit(m23, m13, v2);
+        al[2 * i] = s1, al[2 * i2 + 1] = s1 + 2, al[2 * i1] = s2 + 2;
+        link(s0 + 1, s2);
+        link(s1 + 1, s2 + 1);
       } else {
-        emit(m23, m13, v1);
-        emit(v2, m23, v1);
+        const int32_t s1 = emit(m23, m13, v1), s2 = emit(v2, m23, v1);
+        al[2 * i2 + 1] = s1 + 1, al[2 * i1] = s2, al[2 * i] = s2 + 2;
+        link(s0 + 1, s1);
+        link(s1 + 2, s2 + 1);
       }
     }
   }
-
-  // Adjacency of the finer mesh, from the structure of the refinement: inside a coarse face
-  // its sub-faces meet along their shared edges; across a coarse edge the fine half-edges
-  // running along it (one, or two halves around its new vertex) meet those of the face across.
+  for (size_t h = 0; h < halfEdges; ++h) {
+    const int32_t t = topo.twin[h];
+    if (t < static_cast<int32_t>(h)) continue;  // boundary, or done from the twin
+    const int32_t a0 = along[2 * h], a1 = along[2 * h + 1], b0 = along[2 * t], b1 = along[2 * t + 1];
+    if (mid[h] < 0) {
+      if (a0 >= 0 && b0 >= 0) link(a0, b0);
+    } else {
+      if (a0 >= 0 && b1 >= 0) link(a0, b1);
+      if (a1 >= 0 && b0 >= 0) link(a1, b0);
+    }
+  }
   const size_t fineHalfEdges = out->triangles.size();
-  std::vector<int32_t>& twin = out->topology.twin;
-  twin.assign(fineHalfEdges, -1);
-  {
-    std::vector<int32_t> along(2 * halfEdges, -1);  // per coarse half-edge: its fine halves
-    const std::vector<uint32_t>& ft = out->triangles;
-    for (size_t f = 0; f < faceCount; ++f) {
-      const uint32_t* v = &coarse[3 * f];
-      const int32_t begin = static_cast<int32_t>(3 * firstSub[f]);
-      const int32_t end = f + 1 < faceCount ? static_cast<int32_t>(3 * firstSub[f + 1]) : static_cast<int32_t>(fineHalfEdges);
-      for (int32_t e = begin; e < end; ++e) {
-        const uint32_t x = ft[e], y = ft[nextHalfEdge(e)];
-        bool onEdge = false;
-        for (int i = 0; i < 3 && !onEdge; ++i) {
-          const uint32_t a = v[i], b = v[(i + 1) % 3];
-          const int32_t m = mid[3 * f + i];
-          if (x == a && y == (m >= 0 ? static_cast<uint32_t>(m) : b)) along[2 * (3 * f + i)] = e, onEdge = true;
-          else if (m >= 0 && x == static_cast<uint32_t>(m) && y == b) along[2 * (3 * f + i) + 1] = e, onEdge = true;
-        }
-        if (onEdge) continue;
-        for (int32_t g = begin; g < e; ++g)  // an interior edge: its mate is in this face
-          if (twin[g] < 0 && ft[g] == y && ft[nextHalfEdge(g)] == x) {
-            twin[g] = e;
-            twin[e] = g;
-            break;
-          }
-      }
-    }
-    auto link = [&](int32_t a, int32_t b) {
-      if (a < 0 || b < 0) return;
-      twin[a] = b;
-      twin[b] = a;
-    };
-    for (size_t h = 0; h < halfEdges; ++h) {
-      const int32_t t = topo.twin[h];
-      if (t < static_cast<int32_t>(h)) continue;  // boundary, or done from the twin
-      if (mid[h] < 0) {
-        link(along[2 * h], along[2 * t]);
-      } else {
-        link(along[2 * h], along[2 * t + 1]);
-        link(along[2 * h + 1], along[2 * t]);
-      }
-    }
-  }
 
   // Edge flips.
   std::vector<uint8_t> involved(faceCount, 0);
