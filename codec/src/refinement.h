@@ -160,17 +160,24 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   // half-edges running along it (one, or two halves around its new vertex) meet those of the
   // face across. along[2h + part] is the fine half-edge on part 0 (from the start of coarse
   // half-edge h to its new vertex, or to its end) or part 1 (new vertex to end).
-  out->triangles.reserve(halfEdges * 4);
+  size_t fineFaces = 0;
+  for (size_t f = 0; f < faceCount; ++f) {
+    const int splits = (mid[3 * f] >= 0) + (mid[3 * f + 1] >= 0) + (mid[3 * f + 2] >= 0);
+    fineFaces += centre[f] >= 0 ? 3 : splits + 1;
+  }
+  if (fineFaces > kMaxTriangles) return false;
+  std::vector<uint32_t>& ft = out->triangles;
   std::vector<int32_t>& twin = out->topology.twin;
-  twin.clear();
-  twin.reserve(halfEdges * 4);
+  ft.resize(3 * fineFaces);
+  twin.assign(3 * fineFaces, -1);
   std::vector<int32_t> along(2 * halfEdges, -1);
+  int32_t written = 0;
   auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
-    out->triangles.push_back(a);
-    out->triangles.push_back(b);
-    out->triangles.push_back(c);
-    twin.insert(twin.end(), 3, -1);
-    return static_cast<int32_t>(out->triangles.size() - 3);  // its first half-edge
+    ft[written] = a;
+    ft[written + 1] = b;
+    ft[written + 2] = c;
+    written += 3;
+    return written - 3;  // its first half-edge
   };
   auto link = [&](int32_t a, int32_t b) {
     twin[a] = b;
@@ -179,13 +186,12 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   std::vector<uint32_t> firstSub(faceCount);  // first fine face of each coarse face
   std::vector<uint8_t> splitCount(faceCount);
   for (size_t f = 0; f < halfEdges; f += 3) {
-    firstSub[f / 3] = static_cast<uint32_t>(out->triangles.size() / 3);
+    firstSub[f / 3] = static_cast<uint32_t>(written / 3);
     splitCount[f / 3] = static_cast<uint8_t>((mid[f] >= 0) + (mid[f + 1] >= 0) + (mid[f + 2] >= 0));
     const uint32_t v[3] = {coarse[f], coarse[f + 1], coarse[f + 2]};
     const int32_t m[3] = {mid[f], mid[f + 1], mid[f + 2]};  // m[i] on edge v[i] v[i+1]
     const int splits = splitCount[f / 3];
     int32_t* al = &along[2 * f];  // al[2i + part]: along coarse edge i of this face
-    if (out->triangles.size() / 3 + 4 > kMaxTriangles) return false;
     if (splits == 0 && centre[f / 3] >= 0) {
       const uint32_t c = static_cast<uint32_t>(centre[f / 3]);
       const int32_t s0 = emit(v[0], v[1], c), s1 = emit(v[1], v[2], c), s2 = emit(v[2], v[0], c);
