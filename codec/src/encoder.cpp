@@ -201,7 +201,8 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
     std::vector<uint32_t> fineLocal = level.fine;
     const std::vector<uint32_t> fineIds = compact(&fineLocal, &scratch);
     for (uint32_t k = 0; k < fineIds.size(); ++k) globalToFine[fineIds[k]] = static_cast<int32_t>(k);
-    ok = ok && fineTopo.build(fineLocal, static_cast<uint32_t>(fineIds.size()));
+    // Validated when the pyramid was built; this is the same mesh in the same numbering.
+    ok = ok && fineTopo.build(fineLocal, static_cast<uint32_t>(fineIds.size()), false);
 
     std::vector<uint8_t> conn, geom;
     RefinedLevel refined;

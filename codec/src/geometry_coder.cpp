@@ -238,11 +238,13 @@ void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGe
     residuals[b].resize(3 * count);
     for (size_t i = 0; i < 3 * count; ++i) residuals[b][i] = pos[3 * firstNew + i] - coarse[b][i];
   }
-  // Every combination, each evaluation stopping once it exceeds the best so far.
+  // Every combination, each evaluation stopping once it exceeds the best so far. Large
+  // levels are judged on a regular sample of about 4096 vertices.
+  const size_t stride = std::max<size_t>(1, count / 4096);
   auto cost = [&](int p, int corr, uint64_t bound) {
     const int family = p == kMidpoint ? 0 : 1;
     uint64_t sum = 0;
-    for (size_t k = 0; k < count && sum < bound; ++k) {
+    for (size_t k = 0; k < count && sum < bound; k += stride) {
       int32_t q[3];
       predict(g, pos, firstNew, k, p, corr, coarse[family], residuals[family], q);
       for (int ax = 0; ax < 3; ++ax) sum += bitLength(static_cast<uint32_t>(std::abs(pos[3 * (firstNew + k) + ax] - q[ax])));

@@ -60,9 +60,17 @@ ManifoldCut cutToManifold(const uint32_t* indices, size_t triangleCount, uint32_
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     for (uint32_t h = 0; h < halfEdges; ++h) order[fill[lo(h)]++] = h;
   }
-  for (uint32_t v = 0; v < vertexCount; ++v)
-    std::sort(order.begin() + start[v], order.begin() + start[v + 1],
-              [&](uint32_t x, uint32_t y) { return hi(x) != hi(y) ? hi(x) < hi(y) : x < y; });
+  auto before = [&](uint32_t x, uint32_t y) { return hi(x) != hi(y) ? hi(x) < hi(y) : x < y; };
+  for (uint32_t v = 0; v < vertexCount; ++v) {
+    uint32_t* b = order.data() + start[v];
+    const uint32_t n = start[v + 1] - start[v];
+    if (n > 16) {
+      std::sort(b, b + n, before);
+      continue;
+    }
+    for (uint32_t i = 1; i < n; ++i)  // small buckets: insertion sort
+      for (uint32_t j = i; j > 0 && before(b[j], b[j - 1]); --j) std::swap(b[j], b[j - 1]);
+  }
 
   // 3. Pair opposite half-edges of each edge, first come first served; whatever is left over
   //    (non-manifold edges, same-direction neighbours) becomes boundary. `group[h]` is the
@@ -134,7 +142,13 @@ ManifoldCut cutToManifold(const uint32_t* indices, size_t triangleCount, uint32_
     for (uint32_t v = 0; v < newCount; ++v) {
       bucket.assign(byOrigin.begin() + first[v], byOrigin.begin() + first[v + 1]);
       auto target = [&](uint32_t h) { return cornerVertex[nextCorner(h)]; };
-      std::sort(bucket.begin(), bucket.end(), [&](uint32_t x, uint32_t y) { return target(x) < target(y); });
+      auto byTarget = [&](uint32_t x, uint32_t y) { return target(x) < target(y); };
+      if (bucket.size() > 16) {
+        std::sort(bucket.begin(), bucket.end(), byTarget);
+      } else {
+        for (size_t i = 1; i < bucket.size(); ++i)  // small buckets: insertion sort
+          for (size_t j = i; j > 0 && byTarget(bucket[j], bucket[j - 1]); --j) std::swap(bucket[j], bucket[j - 1]);
+      }
       for (size_t i = 1; i < bucket.size(); ++i)
         if (target(bucket[i]) == target(bucket[i - 1])) {
           cutEdgeOf(bucket[i]);

@@ -98,6 +98,12 @@ class Simplifier {
   // their common edge `diagonal` is not a fine edge: the refinement flips it.
   bool merge(const uint32_t cv[3], const ChildSpec* ch, int nc, const uint32_t* faces, int nf,
              const uint32_t* second = nullptr, uint64_t diagonal = 0) {
+    if (!valid(cv, ch, nc, faces, nf, second, diagonal)) return false;
+    return dryRun_ || apply(cv, ch, nc, faces, nf, second, diagonal);
+  }
+
+  bool valid(const uint32_t cv[3], const ChildSpec* ch, int nc, const uint32_t* faces, int nf,
+             const uint32_t* second, uint64_t diagonal) const {
     for (int i = 0; i < nf; ++i) {
       if (cover_[faces[i]] >= 0) return false;
       for (int j = 0; j < i; ++j)
@@ -121,8 +127,12 @@ class Simplifier {
         if (ch[i].vertex == ch[j].vertex || pairKey(ch[i].p1, ch[i].p2) == pairKey(ch[j].p1, ch[j].p2)) return false;
       if (!validChild(ch[i], faces, nf)) return false;
     }
-    if (dryRun_) return true;
+    return true;
+  }
 
+  // Applies a valid merge unless the look-ahead rejects it (then nothing changes).
+  bool apply(const uint32_t cv[3], const ChildSpec* ch, int nc, const uint32_t* faces, int nf,
+             const uint32_t* second, uint64_t diagonal) {
     // Apply tentatively, remembering what to undo.
     const int32_t id = static_cast<int32_t>(coarse_.size());
     uint32_t changed[9];
@@ -309,11 +319,7 @@ class Simplifier {
   void offer(Group* g, const uint32_t cv[3], const ChildSpec* ch, int nc, const uint32_t* faces, int nf,
              const uint32_t* second = nullptr, uint64_t diagonal = 0) {
     if (dryRun_ && g->n > 0) return;  // a dry run only asks whether one is valid
-    const bool saved = dryRun_;
-    dryRun_ = true;
-    const bool valid = merge(cv, ch, nc, faces, nf, second, diagonal);
-    dryRun_ = saved;
-    if (!valid) return;
+    if (!valid(cv, ch, nc, faces, nf, second, diagonal)) return;
     Candidate& c = g->c[g->n++];
     std::copy(cv, cv + 3, c.cv);
     if (second) std::copy(second, second + 3, c.second);
@@ -340,8 +346,9 @@ class Simplifier {
     for (int i = 1; i < g->n; ++i)  // insertion sort of at most four
       for (int j = i; j > 0 && g->c[order[j]].cost < g->c[order[j - 1]].cost; --j) std::swap(order[j], order[j - 1]);
     for (int i = 0; i < g->n; ++i) {
+      // Validated when offered, and nothing changed since (a rejected apply undoes itself).
       const Candidate& c = g->c[order[i]];
-      if (merge(c.cv, c.ch, c.nc, c.faces, c.nf, c.swap ? c.second : nullptr, c.diagonal)) return true;
+      if (apply(c.cv, c.ch, c.nc, c.faces, c.nf, c.swap ? c.second : nullptr, c.diagonal)) return true;
     }
     g->n = 0;
     return false;
