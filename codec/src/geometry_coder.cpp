@@ -59,13 +59,31 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
   }
 }
 
+// Calls visit(h) for each fine half-edge h leaving vertex m, in rotation order from its
+// vertexEdge, at most valence(m) of them (the adjacency of a corrupt stream may not close).
+template <class Visit>
+void aroundVertex(const Topology& ft, uint32_t m, Visit visit) {
+  const int32_t first = ft.vertexEdge[m];
+  if (first < 0) return;
+  int32_t h = first;
+  uint32_t steps = 0;
+  do {
+    visit(h);
+    h = ft.rotate(h);
+  } while (h >= 0 && h != first && ++steps < ft.valence[m]);
+}
+
+// Rounded mean of `count` summed vectors into out; false if count is 0.
+bool mean(const int64_t* sum, int64_t count, int64_t* out) {
+  if (count == 0) return false;
+  for (int ax = 0; ax < 3; ++ax) out[ax] = floorDiv(2 * sum[ax] + count, 2 * count);
+  return true;
+}
+
 // Mean of the known fine neighbours of new vertex m (coarse vertices and new vertices
 // before m). False if there is none.
 bool neighbourCentroid(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t m, int64_t* out) {
-  const Topology& ft = g.fineTopo;
   const std::vector<uint32_t>& tri = g.level.triangles;
-  const int32_t first = ft.vertexEdge[m];
-  if (first < 0) return false;
   int64_t sum[3] = {0, 0, 0};
   int64_t count = 0;
   auto add = [&](uint32_t v) {
@@ -73,45 +91,29 @@ bool neighbourCentroid(const LevelGeometry& g, const std::vector<int32_t>& pos, 
     for (int ax = 0; ax < 3; ++ax) sum[ax] += pos[3 * v + ax];
     ++count;
   };
-  int32_t h = first;
-  uint32_t steps = 0;
-  do {
+  aroundVertex(g.fineTopo, m, [&](int32_t h) {
     add(tri[nextHalfEdge(h)]);
-    const int32_t next = ft.rotate(h);
-    if (next < 0) add(tri[prevHalfEdge(h)]);  // the far end of a boundary fan
-    h = next;
-  } while (h >= 0 && h != first && ++steps < ft.valence[m]);
-  if (count == 0) return false;
-  for (int ax = 0; ax < 3; ++ax) out[ax] = floorDiv(2 * sum[ax] + count, 2 * count);
-  return true;
+    if (g.fineTopo.rotate(h) < 0) add(tri[prevHalfEdge(h)]);  // the far end of a boundary fan
+  });
+  return mean(sum, count, out);
 }
 
 // Mean of the fine parallelograms around new vertex m over known vertices (< m). False if
 // there is none.
 bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t m, int64_t* out) {
-  const Topology& ft = g.fineTopo;
   const std::vector<uint32_t>& tri = g.level.triangles;
-  const int32_t first = ft.vertexEdge[m];
-  if (first < 0) return false;
   int64_t sum[3] = {0, 0, 0};
   int64_t count = 0;
-  int32_t h = first;
-  uint32_t steps = 0;
-  do {
+  aroundVertex(g.fineTopo, m, [&](int32_t h) {
     const uint32_t p = tri[nextHalfEdge(h)], q = tri[prevHalfEdge(h)];
-    const int32_t t = ft.twin[nextHalfEdge(h)];  // across p -> q
-    if (t >= 0 && p < m && q < m) {
-      const uint32_t r = tri[prevHalfEdge(t)];
-      if (r < m) {
-        for (int ax = 0; ax < 3; ++ax) sum[ax] += int64_t{pos[3 * p + ax]} + pos[3 * q + ax] - pos[3 * r + ax];
-        ++count;
-      }
-    }
-    h = ft.rotate(h);
-  } while (h >= 0 && h != first && ++steps < ft.valence[m]);
-  if (count == 0) return false;
-  for (int ax = 0; ax < 3; ++ax) out[ax] = floorDiv(2 * sum[ax] + count, 2 * count);
-  return true;
+    const int32_t t = g.fineTopo.twin[nextHalfEdge(h)];  // across p -> q
+    if (t < 0 || p >= m || q >= m) return;
+    const uint32_t r = tri[prevHalfEdge(t)];
+    if (r >= m) return;
+    for (int ax = 0; ax < 3; ++ax) sum[ax] += int64_t{pos[3 * p + ax]} + pos[3 * q + ax] - pos[3 * r + ax];
+    ++count;
+  });
+  return mean(sum, count, out);
 }
 
 // Twice the summed area vectors of the coarse faces beside half-edge h.
