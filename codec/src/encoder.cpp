@@ -2,8 +2,6 @@
 // (fine to coarse), then write it coarse to fine by running the decoder's refinement with
 // symbols answered from the pyramid, checking every level against the mesh it must give.
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <unordered_map>
 
@@ -23,9 +21,6 @@
 namespace wavemesh {
 namespace {
 
-inline uint64_t pairKey(uint32_t a, uint32_t b) {
-  return a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
-}
 
 // One simplification step, in manifold vertex ids: `fine` is refined from the next coarser
 // level by splitting the edges listed in `childOf`.
@@ -72,12 +67,12 @@ struct EncoderSymbols {
     return isRegular;
   }
   int split(BitModel& m, uint32_t a, uint32_t b) {
-    const int bit = level.childOf.count(pairKey(decToGlobal[a], decToGlobal[b])) != 0;
+    const int bit = level.childOf.count(edgeKey(decToGlobal[a], decToGlobal[b])) != 0;
     rc.encode(m, bit);
     return bit;
   }
   void newVertex(uint32_t, int32_t h) {
-    decToGlobal.push_back(level.childOf.at(pairKey(decToGlobal[coarse[h]], decToGlobal[coarse[nextHalfEdge(h)]])));
+    decToGlobal.push_back(level.childOf.at(edgeKey(decToGlobal[coarse[h]], decToGlobal[coarse[nextHalfEdge(h)]])));
   }
   int centre(BitModel& m, const uint32_t* f) {
     const int bit = level.centreOf.count(directedKey(decToGlobal[f[0]], decToGlobal[f[1]])) != 0;
@@ -287,16 +282,13 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
       for (int ax = 0; ax < 3; ++ax) localPositions[3 * k + ax] = globalPositions[3 * ids[k] + ax];
     SimplifiedLevel simplified;
     simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()), localPositions.data(), &simplified);
-    if (std::getenv("WAVEMESH_DEBUG"))
-      std::fprintf(stderr, "level: %zu vertices, %zu faces -> %zu removed (%zu centres)\n", ids.size(), local.size() / 3,
-                   simplified.children.size() + simplified.centres.size(), simplified.centres.size());
     const size_t removed = simplified.children.size() + simplified.centres.size();
     if (!worthALevel(removed, ids.size())) break;
     PyramidLevel level;
     level.fine = std::move(current);
     level.childOf.reserve(simplified.children.size());
     for (size_t k = 0; k < simplified.children.size(); ++k)
-      level.childOf[pairKey(ids[simplified.parentA[k]], ids[simplified.parentB[k]])] = ids[simplified.children[k]];
+      level.childOf[edgeKey(ids[simplified.parentA[k]], ids[simplified.parentB[k]])] = ids[simplified.children[k]];
     for (size_t k = 0; k < simplified.centres.size(); ++k) {
       const uint32_t* f = &simplified.centreFaces[3 * k];
       for (int i = 0; i < 3; ++i)
@@ -314,7 +306,6 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     written = WrittenLevels();
     writeLevels(levels, current, globalPositions, cut.vertexCount, options.position_bits, options.progress, &written);
     if (written.failedLevel < 0) break;
-    if (std::getenv("WAVEMESH_DEBUG")) std::fprintf(stderr, "refinement check failed at pyramid step %d\n", written.failedLevel);
     current = std::move(levels[written.failedLevel].fine);
     levels.resize(written.failedLevel);
   }

@@ -10,6 +10,11 @@
 namespace wavemesh {
 
 inline int32_t nextHalfEdge(int32_t h) { return (h % 3 == 2) ? h - 2 : h + 1; }
+
+// Key of the undirected edge {a, b}, for hash maps of edges.
+inline uint64_t edgeKey(uint32_t a, uint32_t b) {
+  return a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
+}
 inline int32_t prevHalfEdge(int32_t h) { return (h % 3 == 0) ? h + 2 : h - 1; }
 
 struct Topology {

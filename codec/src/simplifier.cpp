@@ -11,9 +11,6 @@ enum VertexState : uint8_t { kFree = 0, kParent = 1, kChild = 2 };
 // Parent id of a child that is the centre of a 1:3 split rather than on an edge.
 constexpr uint32_t kCentre = UINT32_MAX;
 
-inline uint64_t pairKey(uint32_t a, uint32_t b) {
-  return a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
-}
 
 struct ChildSpec {
   uint32_t vertex, p1, p2;
@@ -77,7 +74,7 @@ class Simplifier {
     }
     if (state_[v] == kChild) {
       // The other side of an edge split earlier: it must close the child's star exactly.
-      return pairKey(parentA_[v], parentB_[v]) == pairKey(c.p1, c.p2) && remaining_[v] == static_cast<uint32_t>(used);
+      return edgeKey(parentA_[v], parentB_[v]) == edgeKey(c.p1, c.p2) && remaining_[v] == static_cast<uint32_t>(used);
     }
     if (topo_.onBoundary(v)) {
       if (static_cast<uint32_t>(used) != topo_.valence[v]) return false;
@@ -86,7 +83,7 @@ class Simplifier {
       const uint32_t rest = topo_.valence[v] - used;
       if (rest != 2 && rest != 3) return false;
     }
-    return pairChild_.find(pairKey(c.p1, c.p2)) == pairChild_.end() && !isFineEdge(c.p1, c.p2);
+    return pairChild_.find(edgeKey(c.p1, c.p2)) == pairChild_.end() && !isFineEdge(c.p1, c.p2);
   }
 
   // Validates and applies a merge of `nf` fine faces into coarse face (cv[0], cv[1], cv[2])
@@ -122,9 +119,9 @@ class Simplifier {
     for (int i = 0; i < nc; ++i) {
       for (int k = 0; k < 3; ++k)
         if (ch[i].vertex == cv[k] || (second && ch[i].vertex == second[k])) return false;
-      if (ch[i].p1 != kCentre && diagonals_.count(pairKey(ch[i].p1, ch[i].p2))) return false;
+      if (ch[i].p1 != kCentre && diagonals_.count(edgeKey(ch[i].p1, ch[i].p2))) return false;
       for (int j = 0; j < i; ++j)
-        if (ch[i].vertex == ch[j].vertex || pairKey(ch[i].p1, ch[i].p2) == pairKey(ch[j].p1, ch[j].p2)) return false;
+        if (ch[i].vertex == ch[j].vertex || edgeKey(ch[i].p1, ch[i].p2) == edgeKey(ch[j].p1, ch[j].p2)) return false;
       if (!validChild(ch[i], faces, nf)) return false;
     }
     return true;
@@ -157,7 +154,7 @@ class Simplifier {
       state_[v] = kChild;
       parentA_[v] = ch[i].p1;
       parentB_[v] = ch[i].p2;
-      if (ch[i].p1 != kCentre) pairChild_[pairKey(ch[i].p1, ch[i].p2)] = v;
+      if (ch[i].p1 != kCentre) pairChild_[edgeKey(ch[i].p1, ch[i].p2)] = v;
     }
     // Look-ahead: every unfinished child among the vertices of the faces just covered must
     // keep a way to finish (the merge may have taken a face, a vertex or an edge it needed).
@@ -185,7 +182,7 @@ class Simplifier {
       }
       for (int i = 0; i < nChanged; ++i) {
         if (state_[changed[i]] == kChild && parentA_[changed[i]] != kCentre)
-          pairChild_.erase(pairKey(parentA_[changed[i]], parentB_[changed[i]]));
+          pairChild_.erase(edgeKey(parentA_[changed[i]], parentB_[changed[i]]));
         state_[changed[i]] = oldState[i];
       }
       return false;
@@ -252,10 +249,10 @@ class Simplifier {
     const Coarse& c = coarse_[id];
     for (int i = 0; i < 3 * c.nt; ++i) {
       const uint32_t a = c.v[i], b = c.v[i % 3 == 2 ? i - 2 : i + 1];
-      if (c.nt == 2 && pairKey(a, b) == c.diagonal) continue;
+      if (c.nt == 2 && edgeKey(a, b) == c.diagonal) continue;
       int32_t child = -1;
       for (int k = 0; k < nc; ++k)
-        if (pairKey(ch[k].p1, ch[k].p2) == pairKey(a, b)) child = static_cast<int32_t>(ch[k].vertex);
+        if (edgeKey(ch[k].p1, ch[k].p2) == edgeKey(a, b)) child = static_cast<int32_t>(ch[k].vertex);
       if (child < 0) {
         const int32_t g = across(halfEdgeIn(id, a, b));
         if (open(g)) general_.push_back({g, -1});
@@ -406,23 +403,23 @@ class Simplifier {
         {  // (u, w, y) and (z, u, y), x splits (z, u); u-y flipped into m-x
           const uint32_t cv[3] = {u, w, y}, second[3] = {z, u, y};
           const ChildSpec ch[2] = {cm, {x, z, u}};
-          offer(&best, cv, ch, 2, faces4, 4, second, pairKey(u, y));
+          offer(&best, cv, ch, 2, faces4, 4, second, edgeKey(u, y));
         }
         {  // (u, w, x) and (w, z, x), y splits (w, z); w-x flipped into m-y
           const uint32_t cv[3] = {u, w, x}, second[3] = {w, z, x};
           const ChildSpec ch[2] = {cm, {y, w, z}};
-          offer(&best, cv, ch, 2, faces4, 4, second, pairKey(w, x));
+          offer(&best, cv, ch, 2, faces4, 4, second, edgeKey(w, x));
         }
         if (commit(&best)) return true;
       }
       Group best;
       {  // swap: 1:2 (u, w, y) beside 1:1 (u, y, x), edge u-y flipped into m-x
         const uint32_t cv[3] = {u, w, y}, second[3] = {u, y, x};
-        offer(&best, cv, &cm, 1, faces3, 3, second, pairKey(u, y));
+        offer(&best, cv, &cm, 1, faces3, 3, second, edgeKey(u, y));
       }
       {  // swap: 1:2 (u, w, x) beside 1:1 (x, w, y), edge w-x flipped into m-y
         const uint32_t cv[3] = {u, w, x}, second[3] = {x, w, y};
-        offer(&best, cv, &cm, 1, faces3, 3, second, pairKey(w, x));
+        offer(&best, cv, &cm, 1, faces3, 3, second, edgeKey(w, x));
       }
       return commit(&best);
     }
@@ -588,7 +585,7 @@ class Simplifier {
 
   void demote(uint32_t v, std::vector<uint32_t>* orphans) {
     state_[v] = kParent;
-    pairChild_.erase(pairKey(parentA_[v], parentB_[v]));
+    pairChild_.erase(edgeKey(parentA_[v], parentB_[v]));
     for (int k = 0; k < 2; ++k) {
       const int32_t id = childFaces_[2 * size_t{v} + k];
       if (id >= 0) dissolve(id, orphans);
