@@ -6,6 +6,8 @@
 namespace wavemesh {
 namespace {
 
+constexpr size_t kSearchSample = 1024;  // vertices the encoder's predictor choice looks at
+
 inline int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 inline int bitLength(uint64_t v) {
@@ -241,8 +243,8 @@ void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGe
     for (size_t i = 0; i < 3 * count; ++i) residuals[b][i] = pos[3 * firstNew + i] - coarse[b][i];
   }
   // Every combination, each evaluation stopping once it exceeds the best so far. Large
-  // levels are judged on a regular sample of about 4096 vertices.
-  const size_t stride = std::max<size_t>(1, count / 4096);
+  // levels are judged on a regular sample of about kSearchSample vertices.
+  const size_t stride = std::max<size_t>(1, count / kSearchSample);
   auto cost = [&](int p, int corr, uint64_t bound) {
     const int family = p == kMidpoint ? 0 : 1;
     uint64_t sum = 0;
