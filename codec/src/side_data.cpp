@@ -87,6 +87,7 @@ bool decodeSideData(const uint8_t* data, size_t size, uint32_t decodedVertices, 
 }
 
 void applySideData(const SideData& side, std::vector<int32_t>* positions, std::vector<uint32_t>* triangles) {
+  if (side.mergeCopy.empty() && side.extraPositions.empty() && side.sideTriangles.empty()) return;
   const uint32_t decoded = static_cast<uint32_t>(positions->size() / 3);
   std::vector<uint32_t> remap(decoded);
   std::vector<uint8_t> isCopy(decoded, 0);
