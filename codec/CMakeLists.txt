@@ -13,3 +13,5 @@ add_library(wavemesh
   src/decoder.cpp
 )
 target_include_directories(wavemesh PUBLIC include PRIVATE src)
+# Dequantized floats identical on every build: no fused multiply-add contraction.
+target_compile_options(wavemesh PRIVATE -ffp-contract=off)

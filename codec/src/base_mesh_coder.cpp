@@ -36,6 +36,9 @@ std::vector<uint8_t> encodeBaseConnectivity(const std::vector<uint32_t>& tris) {
 
 bool decodeBaseConnectivity(const uint8_t* data, size_t size, uint32_t vertexCount,
                             uint32_t triangleCount, std::vector<uint32_t>* tris) {
+  // Every corner costs at least one modelled decision, and a decision at least 1/1000 bit
+  // (the models never go beyond 65488/65536): a count the bytes cannot hold is corrupt.
+  if (uint64_t{triangleCount} * 3 > (uint64_t{size} + 16) * 8 * kDecisionsPerBit) return false;
   RangeDecoder rc(data, size);
   BaseConnectivityModels m;
   tris->clear();
@@ -75,6 +78,7 @@ std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions) {
 
 bool decodeBaseGeometry(const uint8_t* data, size_t size, uint32_t vertexCount, int bits,
                         std::vector<int32_t>* positions) {
+  if (uint64_t{vertexCount} * 3 > (uint64_t{size} + 16) * 8 * kDecisionsPerBit) return false;
   RangeDecoder rc(data, size);
   BaseGeometryModels m;
   const int64_t maxq = (int64_t{1} << bits) - 1;

@@ -38,6 +38,8 @@ class ByteReader {
   ByteReader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
 
   bool ok() const { return ok_; }
+  // A read failed for another reason than the end of the data (an over-long varint).
+  bool malformed() const { return malformed_; }
   size_t position() const { return pos_; }
   size_t remaining() const { return size_ - pos_; }
   const uint8_t* cursor() const { return data_ + pos_; }
@@ -69,6 +71,7 @@ class ByteReader {
       if ((b & 0x80) == 0) return v;
     }
     ok_ = false;
+    malformed_ = true;
     return 0;
   }
   bool skip(size_t n) {
@@ -89,6 +92,7 @@ class ByteReader {
   size_t size_;
   size_t pos_ = 0;
   bool ok_ = true;
+  bool malformed_ = false;
 };
 
 }  // namespace wavemesh

@@ -94,7 +94,8 @@ struct StreamDecoder::State {
       // The base mesh of a valid stream is manifold; a broken one only gives garbage, safely.
       if (header.levels.size() > 1) topology.build(triangles, entry.vertices, false);
       const LevelEntry& last = header.levels.back();
-      if (!decodeSideData(sideData->data, sideData->size, last.vertices, bits, &side))
+      if (header.fullTriangles < last.triangles) return corrupt(0, "fewer triangles in the full mesh than in its last level");
+      if (!decodeSideData(sideData->data, sideData->size, last.vertices, header.fullTriangles - last.triangles, bits, &side))
         return corrupt(0, "bad side data");
       const uint64_t outVertices = uint64_t{last.vertices} - side.mergeCopy.size() + side.extraPositions.size() / 3;
       const uint64_t outTriangles = uint64_t{last.triangles} + side.sideTriangles.size() / 3;
@@ -112,7 +113,7 @@ struct StreamDecoder::State {
       RangeDecoder rc(conn->data, conn->size);
       DecoderSymbols symbols{rc};
       if (!refine(triangles, topo, coarseVertices, positions, refinementModels, symbols, &refined))
-        return corrupt(k, "refinement exceeds the decoder limits");
+        return corrupt(k, "refinement exceeds the decoder limits or flips an edge that is not there");
     }
     if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
       return corrupt(k, "refinement does not match the level's counts");
@@ -129,6 +130,7 @@ struct StreamDecoder::State {
 
   // The current mesh; `take` moves the state's buffers out (the state is finished with).
   Status mesh(DecodedMesh* out, bool take = false) {
+    if (!error.ok()) return error;  // the state may hold a half-decoded level
     if (levelsDecoded == 0) return Status::Error(StatusCode::kTruncated, "no level of the stream is complete yet");
     std::vector<int32_t> pos = take ? std::move(positions) : positions;
     std::vector<uint32_t> tris = take ? std::move(triangles) : triangles;
@@ -202,10 +204,10 @@ Status readInfo(const uint8_t* data, size_t size, StreamInfo* info) {
     for (const SubStream& p : parts) {
       if (p.kind == kBaseConnectivity || p.kind == kSideData || p.kind == kRefinement) li.connectivity_bits += 8 * p.size;
       if (p.kind == kBaseGeometry || p.kind == kResiduals) li.geometry_bits += 8 * p.size;
-      if (p.kind == kRefinement) {
-        RangeDecoder rc(p.data, p.size);
-        li.regular = rc.decode(regularModel) != 0;
-      }
+    }
+    if (const SubStream* r = k > 0 ? findSubStream(parts, kRefinement) : nullptr) {  // as the decoder does
+      RangeDecoder rc(r->data, r->size);
+      li.regular = rc.decode(regularModel) != 0;
     }
     info->levels.push_back(li);
     offset += static_cast<size_t>(l.chunkBytes);

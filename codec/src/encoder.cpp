@@ -83,8 +83,7 @@ struct EncoderSymbols {
     decToGlobal.push_back(level.centreOf.at(directedKey(decToGlobal[f[0]], decToGlobal[f[1]])));
   }
   bool fineEdge(uint32_t decA, uint32_t decB) const {
-    const uint32_t a = fineId(decA), b = fineId(decB);
-    return fineTopo.find(a, b) >= 0 || fineTopo.find(b, a) >= 0;
+    return fineTopo.adjacent(fineId(decA), fineId(decB));
   }
   // Asks for the face itself: the edge v2-m13 may exist elsewhere (made by a flip nearby).
   int diagonal(BitModel& m, uint32_t v1, uint32_t v2, uint32_t m13, uint32_t) {
@@ -263,6 +262,8 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
 
   const std::vector<uint32_t> triangles = spatiallySorted(mesh.indices, q, options.position_bits);
   const ManifoldCut cut = cutToManifold(triangles.data(), triangles.size() / 3, static_cast<uint32_t>(vertexCount));
+  if (cut.vertexCount > kMaxVertices)  // copies made by the cut count against the limit too
+    return Status::Error(StatusCode::kInvalidArgument, "the mesh is larger than the codec's limits once made manifold");
   std::vector<int32_t> globalPositions(size_t{cut.vertexCount} * 3);
   for (uint32_t v = 0; v < cut.vertexCount; ++v)
     for (int ax = 0; ax < 3; ++ax) globalPositions[3 * v + ax] = static_cast<int32_t>(q[3 * cut.original[v] + ax]);

@@ -35,6 +35,10 @@ struct BitModel {
   static constexpr uint16_t kMax = 65536 - 48;
 };
 
+// The most decisions one coded bit can hold: a modelled decision costs at least
+// log2(65536 / 65488) > 1/1000 bit. Decoders bound counts read from a stream with it.
+constexpr uint64_t kDecisionsPerBit = 1000;
+
 class RangeEncoder {
  public:
   explicit RangeEncoder(std::vector<uint8_t>* out) : out_(out) {}
@@ -135,7 +139,7 @@ class RangeDecoder {
 
 // Adaptive binarisation of unsigned integers: the bit length n of (value + 1) in unary
 // (one model per position), then the n - 1 bits below the leading one, the first two of
-// them modelled (per length), the rest raw. Values up to 2^32 - 2.
+// them modelled (per length), the rest raw. Values up to 2^32 - 1.
 struct UIntModel {
   static constexpr int kMaxLength = 33;
   BitModel length[kMaxLength];

@@ -9,7 +9,9 @@
 //                 (m, p, q) around the new vertex m whose p, q and opposite apex r are
 //                 already known (coarse vertices, or new vertices decoded before m);
 //                 butterfly when there is none;
-//   blend         the mean of butterfly and parallelogram.
+//   blend         along the surface the centroid of the known fine neighbours, across it the
+//                 butterfly: the centroid projected onto the tangent plane through the
+//                 butterfly point (coarse normal of the split edge, integer arithmetic).
 // Face centres are predicted by the centroid of their face. A per-level neighbour
 // correction may add a fraction of the mean residual of the new vertices decoded before on
 // the other edges of the same coarse faces.

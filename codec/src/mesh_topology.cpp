@@ -27,50 +27,70 @@ bool Topology::build(const std::vector<uint32_t>& tris, uint32_t vertexCount, bo
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     for (size_t h = 0; h < halfEdges; ++h) byOrigin[fill[tris[h]]++] = static_cast<int32_t>(h);
   }
-  std::vector<uint32_t> sorted;
+  // Large buckets (a vertex with many faces) are sorted by target so that a search in them
+  // is a binary search: pairing stays O(n log n) even around a vertex of valence 100 000.
+  constexpr uint32_t kLinearSearch = 16;
+  auto byTarget = [&](int32_t x, int32_t y) { return target[x] != target[y] ? target[x] < target[y] : x < y; };
+  for (uint32_t v = 0; v < vertexCount; ++v)
+    if (start[v + 1] - start[v] > kLinearSearch)
+      std::sort(byOrigin.begin() + start[v], byOrigin.begin() + start[v + 1], byTarget);
   for (uint32_t a = 0; a < vertexCount; ++a) {
     const uint32_t begin = start[a], end = start[a + 1];
     valence[a] = end - begin;
     if (validate) {
       // No directed edge may repeat: the targets of a's outgoing half-edges are distinct.
-      if (end - begin <= 16) {
+      if (end - begin <= kLinearSearch) {
         for (uint32_t i = begin + 1; i < end; ++i)
           for (uint32_t j = begin; j < i; ++j)
             if (target[byOrigin[i]] == target[byOrigin[j]]) return false;
       } else {
-        sorted.clear();
-        for (uint32_t i = begin; i < end; ++i) sorted.push_back(target[byOrigin[i]]);
-        std::sort(sorted.begin(), sorted.end());
-        if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return false;
+        for (uint32_t i = begin + 1; i < end; ++i)  // sorted by target
+          if (target[byOrigin[i]] == target[byOrigin[i - 1]]) return false;
       }
     }
     for (uint32_t i = begin; i < end; ++i) {
       const int32_t h = byOrigin[i];
       if (twin[h] >= 0) continue;
       const uint32_t b = target[h];
-      for (uint32_t j = start[b]; j < start[b + 1]; ++j) {
+      uint32_t j = start[b];
+      const uint32_t jEnd = start[b + 1];
+      if (jEnd - j > kLinearSearch) {  // first half-edge b -> a in the sorted bucket
+        j = static_cast<uint32_t>(std::partition_point(byOrigin.begin() + j, byOrigin.begin() + jEnd,
+                                                       [&](int32_t g) { return target[g] < a; }) -
+                                  byOrigin.begin());
+      }
+      for (; j < jEnd; ++j) {
         const int32_t g = byOrigin[j];
         if (target[g] == a && twin[g] < 0) {
           twin[h] = g;
           twin[g] = h;
           break;
         }
+        if (jEnd - start[b] > kLinearSearch && target[g] > a) break;
       }
     }
   }
-  // One outgoing half-edge per vertex, the boundary one if any; when validating, one fan per
-  // vertex: walking around from it meets every face.
+  bigEdges.clear();
+  for (size_t h = 0; h < halfEdges; ++h)
+    if (valence[tris[h]] > kBigValence && valence[target[h]] > kBigValence) bigEdges.insert(edgeKey(tris[h], target[h]));
+  hasBigEdges = true;
+  // One outgoing half-edge per vertex: the boundary one if any (the highest-numbered when a
+  // broken mesh has several), else the lowest-numbered; when validating, one fan per vertex:
+  // walking around from it meets every face.
   for (uint32_t v = 0; v < vertexCount; ++v) {
     const uint32_t begin = start[v], end = start[v + 1];
     if (begin == end) continue;
-    int32_t first = byOrigin[begin];
+    int32_t lowest = byOrigin[begin], boundary = -1;
     int boundaries = 0;
     for (uint32_t i = begin; i < end; ++i) {
-      if (twin[byOrigin[i]] < 0) {
-        first = byOrigin[i];
+      const int32_t h = byOrigin[i];
+      lowest = std::min(lowest, h);
+      if (twin[h] < 0) {
+        boundary = std::max(boundary, h);
         ++boundaries;
       }
     }
+    const int32_t first = boundary >= 0 ? boundary : lowest;
     vertexEdge[v] = first;
     if (!validate) continue;
     if (boundaries > 1) return false;
@@ -86,15 +106,36 @@ bool Topology::build(const std::vector<uint32_t>& tris, uint32_t vertexCount, bo
 }
 
 int32_t Topology::find(uint32_t a, uint32_t b) const {
-  const int32_t first = vertexEdge[a];
+  // Walk the smaller star: a's outgoing half-edges, or b's (a -> b precedes b -> c).
+  const bool fromA = valence[a] <= valence[b];
+  const uint32_t v = fromA ? a : b;
+  const int32_t first = vertexEdge[v];
   if (first < 0) return -1;
   int32_t h = first;
   uint32_t steps = 0;
   do {
-    if (to(h) == b) return h;
+    if (fromA ? to(h) == b : from(prevHalfEdge(h)) == a) return fromA ? h : prevHalfEdge(h);
     h = rotate(h);
-  } while (h >= 0 && h != first && ++steps < valence[a]);
+  } while (h >= 0 && h != first && ++steps < valence[v]);
   return -1;
+}
+
+bool Topology::adjacent(uint32_t a, uint32_t b) const {
+  // The neighbours of the smaller star: the ends of its outgoing half-edges, and at a
+  // boundary the far end of its last face.
+  if (hasBigEdges && valence[a] > kBigValence && valence[b] > kBigValence) return bigEdges.count(edgeKey(a, b)) != 0;
+  const uint32_t v = valence[a] <= valence[b] ? a : b, w = v == a ? b : a;
+  const int32_t first = vertexEdge[v];
+  if (first < 0) return false;
+  int32_t h = first;
+  uint32_t steps = 0;
+  do {
+    if (to(h) == w) return true;
+    const int32_t next = rotate(h);
+    if (next < 0 && (*triangles)[prevHalfEdge(h)] == w) return true;
+    h = next;
+  } while (h >= 0 && h != first && ++steps < valence[v]);
+  return false;
 }
 
 }  // namespace wavemesh

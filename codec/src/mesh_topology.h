@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <unordered_set>
 #include <vector>
 
 namespace wavemesh {
@@ -23,6 +24,11 @@ struct Topology {
   std::vector<int32_t> vertexEdge;  // one outgoing half-edge per vertex (the boundary one if
                                     // the vertex is on a boundary), -1 if isolated
   std::vector<uint32_t> valence;    // incident faces per vertex
+  // Edges between two vertices of more than kBigValence faces, filled by build(): asking
+  // whether two such vertices are adjacent would otherwise walk a huge star every time.
+  static constexpr uint32_t kBigValence = 64;
+  std::unordered_set<uint64_t> bigEdges;
+  bool hasBigEdges = false;
 
   // Builds the adjacency. Returns false on an id out of range and, when `validate`, when the
   // triangles are not an oriented manifold: a directed edge used twice, a repeated vertex in
@@ -37,8 +43,10 @@ struct Topology {
   // Next outgoing half-edge around from(h), turning towards the face before h's face.
   // -1 at a boundary.
   int32_t rotate(int32_t h) const { return twin[prevHalfEdge(h)]; }
-  // The half-edge a -> b, or -1. Costs at most the valence of a.
+  // The half-edge a -> b, or -1. Costs at most the smaller valence of a and b.
   int32_t find(uint32_t a, uint32_t b) const;
+  // Whether a and b share an edge (either direction). Costs at most the smaller valence.
+  bool adjacent(uint32_t a, uint32_t b) const;
 };
 
 }  // namespace wavemesh

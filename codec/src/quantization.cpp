@@ -29,6 +29,10 @@ Status quantizePositions(const std::vector<float>& positions, const std::vector<
   grid->bits = bits;
   for (int a = 0; a < 3; ++a) grid->origin[a] = static_cast<float>(std::isfinite(lo[a]) ? lo[a] : 0.0);
   grid->step = static_cast<float>(range > 0 ? range / maxq : 0.0);
+  for (int a = 0; a < 3; ++a)  // the decoder must be able to dequantize the far corner
+    if (!std::isfinite(grid->origin[a] + static_cast<float>(maxq) * grid->step))
+      return Status::Error(StatusCode::kInvalidArgument, "coordinates too large for float dequantization (extent " +
+                                                             std::to_string(range) + ")");
   quantized->assign(3 * n, 0);
   for (size_t v = 0; v < n; ++v) {
     if (!used[v]) continue;

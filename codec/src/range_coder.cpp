@@ -47,8 +47,7 @@ void UIntModel::encode(RangeEncoder& rc, uint32_t value) {
 
 bool UIntModel::decode(RangeDecoder& rc, uint32_t* value) {
   int n = 0;
-  while (n < kMaxLength - 1 && rc.decode(length[n])) ++n;
-  if (n > 32) return false;
+  while (n < kMaxLength - 1 && rc.decode(length[n])) ++n;  // n <= 32
   uint64_t v = 1;
   if (n >= 1) {
     const int b1 = rc.decode(high[n][0]);

@@ -46,23 +46,23 @@ std::vector<uint8_t> encodeSideData(const SideData& side, int bits) {
   return out;
 }
 
-bool decodeSideData(const uint8_t* data, size_t size, uint32_t decodedVertices, int bits,
+bool decodeSideData(const uint8_t* data, size_t size, uint32_t decodedVertices, uint32_t maxTriangles, int bits,
                     SideData* side) {
   RangeDecoder rc(data, size);
   SideModels m;
   *side = SideData();
+  const uint64_t maxDecisions = (uint64_t{size} + 16) * 8 * kDecisionsPerBit;
   uint32_t merges;
-  if (!m.count.decode(rc, &merges) || merges > decodedVertices) return false;
+  if (!m.count.decode(rc, &merges) || merges > decodedVertices || merges > maxDecisions) return false;
   uint32_t prev = 0;
-  std::vector<uint8_t> isCopy(decodedVertices, 0);
   for (uint32_t i = 0; i < merges; ++i) {
     uint32_t gap, dist;
     if (!m.gap.decode(rc, &gap) || !m.distance.decode(rc, &dist)) return false;
     const uint64_t copy = uint64_t{prev} + gap;
     if (copy >= decodedVertices || dist >= copy) return false;
     const uint32_t target = static_cast<uint32_t>(copy - 1 - dist);
-    if (isCopy[target]) return false;
-    isCopy[copy] = 1;
+    // Copies are increasing: the target is a copy iff it is among those already read.
+    if (std::binary_search(side->mergeCopy.begin(), side->mergeCopy.end(), target)) return false;
     side->mergeCopy.push_back(static_cast<uint32_t>(copy));
     side->mergeTarget.push_back(target);
     prev = static_cast<uint32_t>(copy) + 1;
@@ -75,7 +75,7 @@ bool decodeSideData(const uint8_t* data, size_t size, uint32_t decodedVertices, 
   uint32_t triangles, outputVertices;
   if (!m.count.decode(rc, &triangles) || !m.count.decode(rc, &outputVertices)) return false;
   const uint64_t available = uint64_t{decodedVertices} - merges + extras;
-  if (outputVertices > available || triangles > kMaxTriangles) return false;
+  if (outputVertices > available || triangles > maxTriangles) return false;
   const int idBits = bitsFor(outputVertices);
   if (triangles > 0 && (outputVertices == 0 || uint64_t{triangles} * 3 * static_cast<uint64_t>(idBits) > uint64_t{size} * 8 + 64)) return false;
   for (uint64_t i = 0; i < uint64_t{triangles} * 3; ++i) {

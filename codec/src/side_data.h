@@ -20,8 +20,9 @@ struct SideData {
 };
 
 std::vector<uint8_t> encodeSideData(const SideData& side, int bits);
-// `decodedVertices`: vertices of the full decoded level. Checks every id and count.
-bool decodeSideData(const uint8_t* data, size_t size, uint32_t decodedVertices, int bits,
+// `decodedVertices`: vertices of the full decoded level; `maxTriangles`: the side triangles
+// the header allows. Checks every id and count before allocating.
+bool decodeSideData(const uint8_t* data, size_t size, uint32_t decodedVertices, uint32_t maxTriangles, int bits,
                     SideData* side);
 
 // Applies merges, extra vertices and side triangles to the full level's mesh in place.

@@ -59,7 +59,7 @@ class Simplifier {
   uint32_t apex(int32_t h) const { return tri_[prevHalfEdge(h)]; }
   // Half-edge across from h (same edge, other face), -1 on a boundary.
   int32_t across(int32_t h) const { return h < 0 ? -1 : topo_.twin[h]; }
-  bool isFineEdge(uint32_t a, uint32_t b) const { return topo_.find(a, b) >= 0 || topo_.find(b, a) >= 0; }
+  bool isFineEdge(uint32_t a, uint32_t b) const { return topo_.adjacent(a, b); }
   bool open(int32_t h) const { return h >= 0 && cover_[face(h)] < 0; }
 
   // --- merge validation and application -------------------------------------------------

@@ -28,7 +28,10 @@ void writeHeader(const StreamHeader& h, std::vector<uint8_t>* out) {
 
 Status parseHeader(const uint8_t* data, size_t size, StreamHeader* h, size_t* headerBytes) {
   ByteReader r(data, size);
-  auto truncated = [] { return Status::Error(StatusCode::kTruncated, "stream ends inside its header"); };
+  auto truncated = [&r] {
+    return r.malformed() ? Status::Error(StatusCode::kCorrupt, "corrupt header: over-long varint")
+                         : Status::Error(StatusCode::kTruncated, "stream ends inside its header");
+  };
   auto corrupt = [](const std::string& what) { return Status::Error(StatusCode::kCorrupt, "corrupt header: " + what); };
   for (size_t i = 0; i < 4; ++i) {
     const uint8_t b = r.u8();
@@ -56,6 +59,8 @@ Status parseHeader(const uint8_t* data, size_t size, StreamHeader* h, size_t* he
   for (float o : h->grid.origin)
     if (!std::isfinite(o)) return corrupt("grid origin is not finite");
   if (!std::isfinite(h->grid.step) || h->grid.step < 0) return corrupt("grid step is not a finite non-negative number");
+  for (float o : h->grid.origin)  // the far corner of the grid must be finite too
+    if (!std::isfinite(o + static_cast<float>((1u << bits) - 1) * h->grid.step)) return corrupt("grid extends beyond float range");
   if (fullVertices > kMaxVertices || fullTriangles > kMaxTriangles) return corrupt("mesh larger than the decoder limits");
   if (levelCount < 1 || levelCount > kMaxLevels) return corrupt("level count " + std::to_string(levelCount));
   h->fullTriangles = static_cast<uint32_t>(fullTriangles);
