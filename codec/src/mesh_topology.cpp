@@ -30,10 +30,16 @@ bool Topology::build(const std::vector<uint32_t>& tris, uint32_t vertexCount, bo
   // Large buckets (a vertex with many faces) are sorted by target so that a search in them
   // is a binary search: pairing stays O(n log n) even around a vertex of valence 100 000.
   constexpr uint32_t kLinearSearch = 16;
+  // The pairs formed do not depend on it: the search still finds the lowest-numbered free
+  // candidate, and half-edges are still visited in increasing order within each vertex.
   auto byTarget = [&](int32_t x, int32_t y) { return target[x] != target[y] ? target[x] < target[y] : x < y; };
-  for (uint32_t v = 0; v < vertexCount; ++v)
-    if (start[v + 1] - start[v] > kLinearSearch)
-      std::sort(byOrigin.begin() + start[v], byOrigin.begin() + start[v + 1], byTarget);
+  std::vector<int32_t> sortedBig;  // byOrigin with its large buckets sorted, if there are any
+  for (uint32_t v = 0; v < vertexCount; ++v) {
+    if (start[v + 1] - start[v] <= kLinearSearch) continue;
+    if (sortedBig.empty()) sortedBig = byOrigin;
+    std::sort(sortedBig.begin() + start[v], sortedBig.begin() + start[v + 1], byTarget);
+  }
+  const std::vector<int32_t>& searchIn = sortedBig.empty() ? byOrigin : sortedBig;
   for (uint32_t a = 0; a < vertexCount; ++a) {
     const uint32_t begin = start[a], end = start[a + 1];
     valence[a] = end - begin;
@@ -45,7 +51,7 @@ bool Topology::build(const std::vector<uint32_t>& tris, uint32_t vertexCount, bo
             if (target[byOrigin[i]] == target[byOrigin[j]]) return false;
       } else {
         for (uint32_t i = begin + 1; i < end; ++i)  // sorted by target
-          if (target[byOrigin[i]] == target[byOrigin[i - 1]]) return false;
+          if (target[searchIn[i]] == target[searchIn[i - 1]]) return false;
       }
     }
     for (uint32_t i = begin; i < end; ++i) {
@@ -55,12 +61,14 @@ bool Topology::build(const std::vector<uint32_t>& tris, uint32_t vertexCount, bo
       uint32_t j = start[b];
       const uint32_t jEnd = start[b + 1];
       if (jEnd - j > kLinearSearch) {  // first half-edge b -> a in the sorted bucket
-        j = static_cast<uint32_t>(std::partition_point(byOrigin.begin() + j, byOrigin.begin() + jEnd,
+        j = static_cast<uint32_t>(std::partition_point(searchIn.begin() + j, searchIn.begin() + jEnd,
                                                        [&](int32_t g) { return target[g] < a; }) -
-                                  byOrigin.begin());
+                                  searchIn.begin());
       }
-      for (; j < jEnd; ++j) {
-        const int32_t g = byOrigin[j];
+      // In a large bucket at most kLinearSearch candidates b -> a are looked at: more can
+      // only be repeated directed edges (a broken mesh), whose pairing must not cost O(n^2).
+      for (uint32_t looked = 0; j < jEnd && looked < kLinearSearch; ++j, ++looked) {
+        const int32_t g = searchIn[j];
         if (target[g] == a && twin[g] < 0) {
           twin[h] = g;
           twin[g] = h;
