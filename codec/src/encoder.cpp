@@ -3,7 +3,6 @@
 // symbols answered from the pyramid, checking every level against the mesh it must give.
 #include <algorithm>
 #include <string>
-#include <unordered_map>
 
 #include "base_mesh_coder.h"
 #include "entropy.h"
@@ -22,15 +21,42 @@ namespace wavemesh {
 namespace {
 
 
-// One simplification step, in manifold vertex ids: `fine` is refined from the next coarser
-// level by splitting the edges listed in `childOf`.
+// One simplification step: `fine` (manifold vertex ids) is refined from the next coarser
+// level by splitting edges and faces. Children and centres are in the level's local ids
+// (its vertices numbered by first appearance in `fine`, as compact() gives them).
 struct PyramidLevel {
   std::vector<uint32_t> fine;
-  std::unordered_map<uint64_t, uint32_t> childOf;   // coarse edge (parent pair) -> child
-  std::unordered_map<uint64_t, uint32_t> centreOf;  // directed edge of a 1:3 split face -> centre
+  std::vector<uint32_t> children;  // (child, parent, parent) triples
+  std::vector<uint32_t> centres;   // (centre, a, b, c) with (a, b, c) the coarse face
 };
 
-inline uint64_t directedKey(uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; }
+// Values keyed by vertex pairs (a, b), rows by a: built once per level, each lookup scans
+// one short row (a vertex is the end of a few split edges), no hashing.
+class PairIndex {
+ public:
+  void build(uint32_t vertexCount, const std::vector<uint32_t>& a, const std::vector<uint32_t>& b,
+             const std::vector<uint32_t>& value) {
+    start_.assign(vertexCount + 1, 0);
+    for (uint32_t x : a) ++start_[x + 1];
+    for (uint32_t v = 0; v < vertexCount; ++v) start_[v + 1] += start_[v];
+    other_.resize(a.size());
+    value_.resize(a.size());
+    std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (size_t i = 0; i < a.size(); ++i) {
+      other_[fill[a[i]]] = b[i];
+      value_[fill[a[i]]++] = value[i];
+    }
+  }
+  int64_t find(uint32_t a, uint32_t b) const {
+    for (uint32_t i = start_[a]; i < start_[a + 1]; ++i)
+      if (other_[i] == b) return value_[i];
+    return -1;
+  }
+  size_t size() const { return other_.size(); }
+
+ private:
+  std::vector<uint32_t> start_, other_, value_;
+};
 
 // A level worth coding removes enough vertices to pay for its symbols and framing.
 bool worthALevel(size_t removed, size_t vertices) { return removed >= 4 && removed * 50 >= vertices; }
@@ -56,7 +82,9 @@ struct EncoderSymbols {
   RangeEncoder& rc;
   const std::vector<uint32_t>& coarse;      // decoder numbering
   std::vector<uint32_t>& decToGlobal;       // grows with the new vertices
-  const PyramidLevel& level;
+  const PairIndex& splits;                  // (lower, higher parent) -> child, fine-local ids
+  const PairIndex& centres;                 // directed coarse edge -> centre of its face
+  const std::vector<uint32_t>& fineIds;     // fine-local -> manifold id
   const Topology& fineTopo;                 // of level.fine, in fine-local ids
   const std::vector<int32_t>& globalToFine;
   bool isRegular;
@@ -66,21 +94,28 @@ struct EncoderSymbols {
     rc.encode(m, isRegular);
     return isRegular;
   }
+  int64_t childOf(uint32_t a, uint32_t b) const {
+    const uint32_t x = fineId(a), y = fineId(b);
+    return splits.find(std::min(x, y), std::max(x, y));
+  }
   int split(BitModel& m, uint32_t a, uint32_t b) {
-    const int bit = level.childOf.count(edgeKey(decToGlobal[a], decToGlobal[b])) != 0;
+    const int bit = childOf(a, b) >= 0;
     rc.encode(m, bit);
     return bit;
   }
+  // A missing child cannot happen (the bit said split); it would make sameMesh fail.
   void newVertex(uint32_t, int32_t h) {
-    decToGlobal.push_back(level.childOf.at(edgeKey(decToGlobal[coarse[h]], decToGlobal[coarse[nextHalfEdge(h)]])));
+    const int64_t c = childOf(coarse[h], coarse[nextHalfEdge(h)]);
+    decToGlobal.push_back(c >= 0 ? fineIds[c] : decToGlobal[coarse[h]]);
   }
   int centre(BitModel& m, const uint32_t* f) {
-    const int bit = level.centreOf.count(directedKey(decToGlobal[f[0]], decToGlobal[f[1]])) != 0;
+    const int bit = centres.find(fineId(f[0]), fineId(f[1])) >= 0;
     rc.encode(m, bit);
     return bit;
   }
   void newCentre(uint32_t, const uint32_t* f) {
-    decToGlobal.push_back(level.centreOf.at(directedKey(decToGlobal[f[0]], decToGlobal[f[1]])));
+    const int64_t c = centres.find(fineId(f[0]), fineId(f[1]));
+    decToGlobal.push_back(c >= 0 ? fineIds[c] : decToGlobal[f[0]]);
   }
   bool fineEdge(uint32_t decA, uint32_t decB) const {
     return fineTopo.adjacent(fineId(decA), fineId(decB));
@@ -201,9 +236,27 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
     std::vector<uint8_t> conn, geom;
     RefinedLevel refined;
     if (ok) {
+      PairIndex splits, centres;
+      {
+        std::vector<uint32_t> a, b, v;
+        for (size_t k = 0; k < level.children.size(); k += 3) {
+          a.push_back(std::min(level.children[k + 1], level.children[k + 2]));
+          b.push_back(std::max(level.children[k + 1], level.children[k + 2]));
+          v.push_back(level.children[k]);
+        }
+        splits.build(static_cast<uint32_t>(fineIds.size()), a, b, v);
+        a.clear(), b.clear(), v.clear();
+        for (size_t k = 0; k < level.centres.size(); k += 4)
+          for (int i = 0; i < 3; ++i) {
+            a.push_back(level.centres[k + 1 + i]);
+            b.push_back(level.centres[k + 1 + (i + 1) % 3]);
+            v.push_back(level.centres[k]);
+          }
+        centres.build(static_cast<uint32_t>(fineIds.size()), a, b, v);
+      }
       RangeEncoder rc(&conn);
-      EncoderSymbols symbols{rc, current, w->decToGlobal, level, fineTopo, globalToFine,
-                             level.childOf.size() == edgeCount(topo) && level.centreOf.empty()};
+      EncoderSymbols symbols{rc, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine,
+                             splits.size() == edgeCount(topo) && centres.size() == 0};
       ok = refine(current, topo, coarseVertices, pos, refinementModels, symbols, &refined);
       ok = ok && sameMesh(refined.triangles, w->decToGlobal, globalToFine, fineLocal, fineTopo);
       rc.finish();
@@ -287,13 +340,11 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     if (!worthALevel(removed, ids.size())) break;
     PyramidLevel level;
     level.fine = std::move(current);
-    level.childOf.reserve(simplified.children.size());
     for (size_t k = 0; k < simplified.children.size(); ++k)
-      level.childOf[edgeKey(ids[simplified.parentA[k]], ids[simplified.parentB[k]])] = ids[simplified.children[k]];
+      level.children.insert(level.children.end(), {simplified.children[k], simplified.parentA[k], simplified.parentB[k]});
     for (size_t k = 0; k < simplified.centres.size(); ++k) {
       const uint32_t* f = &simplified.centreFaces[3 * k];
-      for (int i = 0; i < 3; ++i)
-        level.centreOf[directedKey(ids[f[i]], ids[f[(i + 1) % 3]])] = ids[simplified.centres[k]];
+      level.centres.insert(level.centres.end(), {simplified.centres[k], f[0], f[1], f[2]});
     }
     current.clear();
     for (uint32_t v : simplified.coarse) current.push_back(ids[v]);
