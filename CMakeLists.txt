@@ -26,6 +26,7 @@ endif()
 
 add_subdirectory(codec)
 if(WAVEMESH_BUILD_TOOLS)
+  add_subdirectory(gltf_ext)
   add_subdirectory(transcoder)
   add_subdirectory(bench)
 endif()

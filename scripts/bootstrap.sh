@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine for Wavemesh, builds it in Release and runs the main
-# job on a sample the project generated itself: encode, then print the stream's levels.
+# job on samples the project generated itself: encode a mesh and a glTF asset, print their
+# levels, and compare the glTF asset's size and decode time with Draco's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(cmake g++ make libgtest-dev libdraco-dev)
+packages=(cmake g++ make libgtest-dev libdraco-dev nlohmann-json3-dev nodejs npm)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -19,7 +20,10 @@ build=${WAVEMESH_BUILD_DIR:-build}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j2
 
-sample=samples/bumpy-sphere.obj
-out="$build/bumpy-sphere.wmz"
-"$build/transcoder/gltf-transcode" encode "$sample" "$out"
-"$build/transcoder/gltf-transcode" info "$out"
+tool="$build/transcoder/gltf-transcode"
+# A raw mesh into a Wavemesh stream, and a glTF asset into EXT_wavemesh_compression.
+"$tool" encode samples/bumpy-sphere.obj "$build/bumpy-sphere.wmz"
+"$tool" info "$build/bumpy-sphere.wmz"
+"$tool" encode samples/gltf/uv-sphere.gltf "$build/uv-sphere.glb"
+"$tool" info "$build/uv-sphere.glb"
+"$tool" compare samples/gltf/uv-sphere.gltf

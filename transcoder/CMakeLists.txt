@@ -5,4 +5,4 @@ target_include_directories(wavemesh_meshio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wavemesh_meshio PUBLIC wavemesh)
 
 add_executable(gltf-transcode gltf_transcode.cpp)
-target_link_libraries(gltf-transcode PRIVATE wavemesh_meshio)
+target_link_libraries(gltf-transcode PRIVATE wavemesh_meshio wavemesh_gltf)

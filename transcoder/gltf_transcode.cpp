@@ -1,17 +1,23 @@
-// gltf-transcode: converts triangle meshes to and from Wavemesh streams.
+// gltf-transcode: converts triangle meshes and glTF assets to and from Wavemesh streams.
 //
-//   gltf-transcode encode IN OUT.wmz [--position-bits N]
-//   gltf-transcode decode IN.wmz OUT [--level K]
-//   gltf-transcode info IN.wmz [--json]
+//   gltf-transcode encode IN OUT [--position-bits N] [--codec wavemesh|draco] [--fallback]
+//   gltf-transcode decode IN OUT [--level K]
+//   gltf-transcode info IN [--json]
+//   gltf-transcode compare IN [--position-bits N] [--json]
+//
+// Raw meshes (.obj .off .ply .stl) go to and from bare Wavemesh streams (.wmz); glTF assets
+// (.gltf .glb) go through EXT_wavemesh_compression (gltf_ext/), and a raw mesh can also be
+// encoded into a glTF asset.
 //
 // Exit status: 0 on success, 1 on any failure (message on stderr), 2 on a usage error.
 //
 // Layout: parseCommandLine() is the only place that looks at argv; it fills a Command that
-// the verb functions (runEncode, runDecode, runInfo) take. Mesh files go through
-// loadMesh()/saveMesh(), the single place that picks a file format, so new formats (glTF)
-// plug in there without touching the verbs.
+// the verb functions (runEncode, runDecode, runInfo, runCompare) take. Mesh files go through
+// loadMesh()/saveMesh() and glTF assets through loadAsset()/saveAsset(), the places that pick
+// a file format; each verb branches once on whether its files are glTF.
 #include <unistd.h>
 
+#include <cctype>
 #include <charconv>
 #include <cinttypes>
 #include <cstdint>
@@ -24,6 +30,7 @@
 #include <vector>
 
 #include "mesh_io.h"
+#include "wavemesh/gltf.h"
 #include "wavemesh/wavemesh.h"
 
 namespace {
@@ -32,15 +39,24 @@ constexpr const char* kProgram = "gltf-transcode";
 
 constexpr const char* kUsage =
     "usage:\n"
-    "  gltf-transcode encode IN OUT.wmz [--position-bits N]\n"
-    "      Compress a mesh (.obj .off .ply .stl) into a Wavemesh stream.\n"
-    "      --position-bits N  bits per coordinate of the quantization grid, 8..24 (default 14)\n"
-    "  gltf-transcode decode IN.wmz OUT [--level K]\n"
-    "      Decompress a stream into a mesh file (.obj .off .ply).\n"
+    "  gltf-transcode encode IN OUT [--position-bits N] [--codec wavemesh|draco] [--fallback]\n"
+    "      Compress a mesh (.obj .off .ply .stl) into a Wavemesh stream (OUT.wmz), or a glTF\n"
+    "      asset or a mesh into a glTF asset (OUT.gltf or OUT.glb) whose triangle primitives\n"
+    "      use EXT_wavemesh_compression (or KHR_draco_mesh_compression with --codec draco).\n"
+    "      --position-bits N  bits per coordinate of each primitive's grid, 8..24 (default 14)\n"
+    "      --codec C          glTF output: wavemesh (default) or draco\n"
+    "      --fallback         glTF output: keep uncompressed POSITION and indices in a separate\n"
+    "                         buffer, so that viewers without the extension can load the asset\n"
+    "  gltf-transcode decode IN OUT [--level K]\n"
+    "      Decompress a stream (.wmz) into a mesh file (.obj .off .ply) or a glTF asset, or a\n"
+    "      glTF asset into a plain glTF asset (.gltf .glb).\n"
     "      --level K          level to decode, 0 being the base mesh (default: the full mesh)\n"
-    "  gltf-transcode info IN.wmz [--json]\n"
-    "      Show the levels of a stream.\n"
+    "  gltf-transcode info IN [--json]\n"
+    "      Show the levels of a stream (.wmz), or the primitives of a glTF asset.\n"
     "      --json             print one JSON object instead of a table\n"
+    "  gltf-transcode compare IN [--position-bits N] [--json]\n"
+    "      Sizes and decode times of the triangle primitives of IN (glTF or mesh) as Wavemesh,\n"
+    "      Draco cl7, Draco cl10 and uncompressed (positions and connectivity).\n"
     "  gltf-transcode --help\n"
     "\n"
     "Exit status: 0 success, 1 failure, 2 usage error.\n";
@@ -48,15 +64,30 @@ constexpr const char* kUsage =
 // ------------------------------------------------------------------------------------------
 // Command line
 
-enum class Verb { kHelp, kEncode, kDecode, kInfo };
+bool hasExtension(const std::string& path, const char* ext) {
+  const size_t n = std::strlen(ext);
+  if (path.size() < n) return false;
+  for (size_t i = 0; i < n; ++i) {
+    if (std::tolower(static_cast<unsigned char>(path[path.size() - n + i])) != ext[i]) return false;
+  }
+  return true;
+}
+
+bool isGltfPath(const std::string& path) { return hasExtension(path, ".gltf") || hasExtension(path, ".glb"); }
+
+
+enum class Verb { kHelp, kEncode, kDecode, kInfo, kCompare };
 
 struct Command {
   Verb verb = Verb::kHelp;
   std::string input;
   std::string output;
-  int position_bits = 14;  // encode
+  int position_bits = 14;  // encode, compare
   int level = -1;          // decode: -1 = the full mesh
-  bool json = false;       // info
+  bool json = false;       // info, compare
+  wavemesh::gltf::Codec codec = wavemesh::gltf::Codec::kWavemesh;  // encode to glTF
+  bool codec_given = false;
+  bool fallback = false;   // encode to glTF
 };
 
 // What each verb accepts.
@@ -74,9 +105,10 @@ struct VerbSpec {
 
 const std::vector<VerbSpec>& verbSpecs() {
   static const std::vector<VerbSpec> specs = {
-      {"encode", Verb::kEncode, 2, {{"--position-bits", true}}},
+      {"encode", Verb::kEncode, 2, {{"--position-bits", true}, {"--codec", true}, {"--fallback", false}}},
       {"decode", Verb::kDecode, 2, {{"--level", true}}},
       {"info", Verb::kInfo, 1, {{"--json", false}}},
+      {"compare", Verb::kCompare, 1, {{"--position-bits", true}, {"--json", false}}},
   };
   return specs;
 }
@@ -162,11 +194,25 @@ Command parseCommandLine(int argc, char** argv) {
   }
   cmd.input = positionals[0];
   if (positionals.size() > 1) cmd.output = positionals[1];
+  const bool gltfOutput = cmd.verb == Verb::kEncode && isGltfPath(cmd.output);
   for (const auto& [name, value] : options) {
     if (name == "--position-bits") cmd.position_bits = parseInteger(name, value, 8, 24);
     if (name == "--level") cmd.level = parseInteger(name, value, 0, INT32_MAX);
     if (name == "--json") cmd.json = true;
+    if (name == "--fallback") cmd.fallback = true;
+    if (name == "--codec") {
+      cmd.codec_given = true;
+      if (value == "wavemesh") {
+        cmd.codec = wavemesh::gltf::Codec::kWavemesh;
+      } else if (value == "draco") {
+        cmd.codec = wavemesh::gltf::Codec::kDraco;
+      } else {
+        throw UsageError{"--codec: '" + value + "' is not a codec (wavemesh or draco)"};
+      }
+    }
   }
+  if ((cmd.codec_given || cmd.fallback) && !gltfOutput)
+    throw UsageError{"--codec and --fallback apply to glTF output (OUT.gltf or OUT.glb)"};
   return cmd;
 }
 
@@ -187,7 +233,8 @@ std::string statusText(const wavemesh::Status& s) {
 }
 
 // ------------------------------------------------------------------------------------------
-// Files. loadMesh/saveMesh are where every mesh format is chosen (glTF will join here).
+// Files. loadMesh/saveMesh are where every mesh format is chosen, loadAsset/saveAsset every
+// glTF container.
 
 wavemesh::Mesh loadMesh(const std::string& path) {
   wavemesh::Mesh mesh;
@@ -212,6 +259,58 @@ std::vector<uint8_t> loadBytes(const std::string& path) {
 void saveBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
   std::string error;
   if (!meshio::writeFileAtomic(path, bytes.data(), bytes.size(), &error)) throw Failure{error};
+}
+
+namespace gltf = wavemesh::gltf;
+
+// A glTF asset, or a raw mesh file as a one-primitive asset.
+gltf::Asset loadAsset(const std::string& path) {
+  if (!isGltfPath(path)) {
+    if (!meshio::canReadMesh(path))
+      throw Failure{path + ": not a glTF asset (.gltf .glb) nor a mesh file (.obj .off .ply .stl)"};
+    wavemesh::Mesh mesh = loadMesh(path);
+    if (mesh.indices.empty()) throw Failure{path + ": the mesh has no triangles"};
+    return gltf::assetFromMesh(mesh);
+  }
+  gltf::Asset asset;
+  gltf::Status s = gltf::readAsset(path, &asset);
+  if (!s.ok()) throw Failure{s.error.text()};
+  return asset;
+}
+
+std::vector<std::string> saveAsset(const std::string& path, const gltf::Asset& asset) {
+  std::vector<std::string> written;
+  gltf::Status s = gltf::writeAsset(asset, path, &written);
+  if (!s.ok()) throw Failure{s.error.text()};
+  return written;
+}
+
+void printWarnings(const std::vector<gltf::Issue>& warnings) {
+  for (const gltf::Issue& w : warnings) std::fprintf(stderr, "%s: warning: %s\n", kProgram, w.text().c_str());
+}
+
+uint64_t fileBytes(const std::vector<std::string>& files) {
+  uint64_t total = 0;
+  for (const std::string& f : files) {
+    std::string data, error;
+    if (meshio::readFile(f, &data, &error)) total += data.size();
+  }
+  return total;
+}
+
+// The files an asset was read from: the asset itself and its external buffers.
+std::vector<std::string> assetFiles(const std::string& path, const gltf::Asset& asset) {
+  std::vector<std::string> files = {path};
+  if (!asset.json.contains("buffers")) return files;
+  std::string dir = path;
+  const size_t slash = dir.find_last_of('/');
+  dir = slash == std::string::npos ? std::string() : dir.substr(0, slash + 1);
+  for (const auto& b : asset.json["buffers"]) {
+    if (!b.contains("uri") || !b["uri"].is_string()) continue;
+    const std::string uri = b["uri"].get<std::string>();
+    if (uri.compare(0, 5, "data:") != 0 && uri.find(':') == std::string::npos) files.push_back(dir + uri);
+  }
+  return files;
 }
 
 double bitsPerVertex(uint64_t bytes, uint64_t vertices) {
@@ -252,7 +351,44 @@ class ProgressLine {
 // ------------------------------------------------------------------------------------------
 // Verbs
 
+std::string pointerText(int mesh, int primitive) {
+  return "/meshes/" + std::to_string(mesh) + "/primitives/" + std::to_string(primitive);
+}
+
+int runEncodeGltf(const Command& cmd) {
+  gltf::Asset asset = loadAsset(cmd.input);
+  const uint64_t inputBytes = fileBytes(isGltfPath(cmd.input) ? assetFiles(cmd.input, asset) : std::vector<std::string>{cmd.input});
+  gltf::EncodeOptions options;
+  options.codec = cmd.codec;
+  options.position_bits = cmd.position_bits;
+  options.fallback = cmd.fallback;
+  gltf::Report report;
+  gltf::Status status = gltf::encodeAsset(&asset, options, &report);
+  if (!status.ok()) throw Failure{"cannot encode " + cmd.input + ": " + status.error.text()};
+  printWarnings(report.warnings);
+  const std::vector<std::string> written = saveAsset(cmd.output, asset);
+  size_t compressed = 0;
+  for (const gltf::PrimitiveReport& r : report.primitives)
+    compressed += r.action == "wavemesh" || r.action == "draco" || r.action.compare(0, 7, "same as") == 0;
+  std::printf("%s -> %s: %zu primitives, %zu compressed; %" PRIu64 " -> %" PRIu64 " bytes\n", cmd.input.c_str(),
+              cmd.output.c_str(), report.primitives.size(), compressed, inputBytes, fileBytes(written));
+  for (const gltf::PrimitiveReport& r : report.primitives) {
+    std::printf("  %-26s %-12s", pointerText(r.mesh, r.primitive).c_str(), r.action.c_str());
+    if (r.action == "wavemesh" || r.action == "draco") {
+      std::printf(" %8" PRIu32 " vertices %8" PRIu32 " triangles %9" PRIu64 " bytes %7.3f bpv", r.vertices, r.triangles,
+                  r.bytes, bitsPerVertex(r.bytes, r.vertices));
+      if (r.levels > 0) std::printf(" %3d levels", r.levels);
+    }
+    std::printf("\n");
+  }
+  for (size_t i = 1; i < written.size(); ++i) std::printf("  also wrote %s\n", written[i].c_str());
+  return 0;
+}
+
 int runEncode(const Command& cmd) {
+  if (isGltfPath(cmd.output)) return runEncodeGltf(cmd);
+  if (isGltfPath(cmd.input))
+    throw Failure{cmd.input + ": a glTF asset is encoded into a .gltf or .glb file, not " + cmd.output};
   wavemesh::Mesh mesh = loadMesh(cmd.input);
   wavemesh::EncodeOptions options;
   options.position_bits = cmd.position_bits;
@@ -271,9 +407,36 @@ int runEncode(const Command& cmd) {
   return 0;
 }
 
+int runDecodeGltf(const Command& cmd) {
+  if (!isGltfPath(cmd.output)) throw Failure{cmd.output + ": a glTF asset decodes into a .gltf or .glb file"};
+  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::DecodeOptions options;
+  options.level = cmd.level;
+  gltf::Report report;
+  gltf::Status status = gltf::decodeAsset(&asset, options, &report);
+  if (!status.ok()) throw Failure{"cannot decode " + cmd.input + ": " + status.error.text()};
+  printWarnings(report.warnings);
+  const std::vector<std::string> written = saveAsset(cmd.output, asset);
+  size_t decoded = 0;
+  for (const gltf::PrimitiveReport& r : report.primitives) decoded += r.action != "uncompressed";
+  std::printf("%s -> %s: %zu primitives, %zu decoded\n", cmd.input.c_str(), cmd.output.c_str(), report.primitives.size(), decoded);
+  for (const gltf::PrimitiveReport& r : report.primitives) {
+    if (r.action == "uncompressed") continue;
+    std::printf("  %-26s %-9s %8" PRIu32 " vertices %8" PRIu32 " triangles", pointerText(r.mesh, r.primitive).c_str(),
+                r.action.c_str(), r.vertices, r.triangles);
+    if (r.levels > 0) {
+      const int level = cmd.level < 0 || cmd.level >= r.levels ? r.levels - 1 : cmd.level;
+      std::printf("  level %d (levels 0..%d)", level, r.levels - 1);
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
 int runDecode(const Command& cmd) {
-  if (!canSaveMesh(cmd.output)) {
-    throw Failure{cmd.output + ": cannot write this format (expected .obj, .off or .ply)"};
+  if (isGltfPath(cmd.input)) return runDecodeGltf(cmd);
+  if (!canSaveMesh(cmd.output) && !isGltfPath(cmd.output)) {
+    throw Failure{cmd.output + ": cannot write this format (expected .obj, .off, .ply, .gltf or .glb)"};
   }
   std::vector<uint8_t> stream = loadBytes(cmd.input);
   wavemesh::DecodedMesh decoded;
@@ -289,7 +452,11 @@ int runDecode(const Command& cmd) {
     std::fprintf(stderr, "%s: warning: %s is truncated: decoded level %d instead of %d\n",
                  kProgram, cmd.input.c_str(), decoded.level, wanted);
   }
-  saveMesh(cmd.output, decoded.mesh);
+  if (isGltfPath(cmd.output)) {
+    saveAsset(cmd.output, gltf::assetFromMesh(decoded.mesh));  // a bare stream into a plain glTF asset
+  } else {
+    saveMesh(cmd.output, decoded.mesh);
+  }
   std::printf("%s -> %s: level %d (stream levels 0..%d), %zu vertices, %zu triangles\n",
               cmd.input.c_str(),
               cmd.output.c_str(), decoded.level, decoded.level_count - 1,
@@ -347,7 +514,58 @@ void printInfoJson(const wavemesh::StreamInfo& info) {
   std::fputs(out.c_str(), stdout);
 }
 
+std::string joined(const gltf::Json& root, const char* key) {
+  std::string out;
+  if (!root.contains(key) || !root[key].is_array()) return "none";
+  for (const auto& e : root[key]) {
+    if (!out.empty()) out += ", ";
+    out += e.is_string() ? e.get<std::string>() : e.dump();
+  }
+  return out.empty() ? "none" : out;
+}
+
+int runInfoGltf(const Command& cmd) {
+  gltf::Asset asset = loadAsset(cmd.input);
+  std::vector<gltf::PrimitiveInfo> primitives;
+  gltf::Status status = gltf::describeAsset(asset, &primitives);
+  if (!status.ok()) throw Failure{"cannot read " + cmd.input + ": " + status.error.text()};
+  if (cmd.json) {
+    gltf::Json out = {{"file", cmd.input}};
+    out["extensionsUsed"] = asset.json.value("extensionsUsed", gltf::Json::array());
+    out["extensionsRequired"] = asset.json.value("extensionsRequired", gltf::Json::array());
+    out["primitives"] = gltf::Json::array();
+    for (const gltf::PrimitiveInfo& p : primitives) {
+      gltf::Json j = {{"mesh", p.mesh},         {"primitive", p.primitive}, {"mode", p.mode},   {"codec", p.codec},
+                      {"vertices", p.vertices}, {"triangles", p.triangles}, {"bytes", p.bytes}, {"fallback", p.fallback}};
+      j["levels"] = gltf::Json::array();
+      for (const gltf::LevelSummary& l : p.levels)
+        j["levels"].push_back({{"byteLength", l.byte_length}, {"vertices", l.vertices}, {"triangles", l.triangles}});
+      out["primitives"].push_back(std::move(j));
+    }
+    std::printf("%s\n", out.dump().c_str());
+    return 0;
+  }
+  std::printf("%s: glTF %s, %zu primitives; extensionsUsed: %s; extensionsRequired: %s\n", cmd.input.c_str(),
+              asset.json["asset"].value("version", std::string("?")).c_str(), primitives.size(),
+              joined(asset.json, "extensionsUsed").c_str(), joined(asset.json, "extensionsRequired").c_str());
+  std::printf("%-26s %4s %-26s %9s %10s %10s %6s %8s\n", "primitive", "mode", "codec", "vertices", "triangles", "bytes",
+              "levels", "bpv");
+  for (const gltf::PrimitiveInfo& p : primitives) {
+    std::printf("%-26s %4d %-26s %9" PRIu32 " %10" PRIu32 " %10" PRIu64 " %6zu %8.3f%s\n", pointerText(p.mesh, p.primitive).c_str(),
+                p.mode, p.codec.c_str(), p.vertices, p.triangles, p.bytes, p.levels.size(),
+                p.codec == "none" ? 0.0 : bitsPerVertex(p.bytes, p.vertices), p.fallback ? "  (fallback)" : "");
+    uint64_t cumulative = 0;
+    for (size_t k = 0; k < p.levels.size(); ++k) {
+      cumulative += p.levels[k].byte_length;
+      std::printf("    level %2zu: %9" PRIu32 " vertices %10" PRIu32 " triangles %9" PRIu64 " bytes (bytes 0..%" PRIu64 ")\n", k,
+                  p.levels[k].vertices, p.levels[k].triangles, p.levels[k].byte_length, cumulative);
+    }
+  }
+  return 0;
+}
+
 int runInfo(const Command& cmd) {
+  if (isGltfPath(cmd.input)) return runInfoGltf(cmd);
   std::vector<uint8_t> stream = loadBytes(cmd.input);
   wavemesh::StreamInfo info;
   wavemesh::Status status = wavemesh::readInfo(stream.data(), stream.size(), &info);
@@ -356,6 +574,82 @@ int runInfo(const Command& cmd) {
     printInfoJson(info);
   } else {
     printInfoText(cmd.input, info, stream.size());
+  }
+  return 0;
+}
+
+int runCompare(const Command& cmd) {
+  gltf::Asset asset = loadAsset(cmd.input);
+  std::vector<gltf::PrimitiveComparison> rows;
+  gltf::Status status = gltf::compareCodecs(asset, cmd.position_bits, &rows);
+  if (!status.ok()) throw Failure{"cannot compare " + cmd.input + ": " + status.error.text()};
+  gltf::PrimitiveComparison total;
+  total.mesh = -1;
+  for (const gltf::PrimitiveComparison& r : rows) {
+    total.vertices += r.vertices;
+    total.triangles += r.triangles;
+    total.uncompressed_bytes += r.uncompressed_bytes;
+    gltf::CodecFigures* t[] = {&total.wavemesh, &total.draco7, &total.draco10};
+    const gltf::CodecFigures* f[] = {&r.wavemesh, &r.draco7, &r.draco10};
+    for (int k = 0; k < 3; ++k) {
+      t[k]->bytes += f[k]->bytes;
+      t[k]->decode_ms += f[k]->decode_ms;
+    }
+  }
+  total.wavemesh.ok = total.draco7.ok = total.draco10.ok = true;
+  for (const gltf::PrimitiveComparison& r : rows) {
+    total.wavemesh.ok = total.wavemesh.ok && r.wavemesh.ok;
+    total.draco7.ok = total.draco7.ok && r.draco7.ok;
+    total.draco10.ok = total.draco10.ok && r.draco10.ok;
+  }
+  if (cmd.json) {
+    auto figures = [](const gltf::CodecFigures& f, uint32_t vertices) {
+      gltf::Json j = {{"ok", f.ok}, {"bytes", f.bytes}, {"bpv", bitsPerVertex(f.bytes, vertices)}, {"decode_ms", f.decode_ms}};
+      if (!f.error.empty()) j["error"] = f.error;
+      return j;
+    };
+    auto row = [&](const gltf::PrimitiveComparison& r) {
+      gltf::Json j = {{"vertices", r.vertices}, {"triangles", r.triangles}, {"uncompressed_bytes", r.uncompressed_bytes}};
+      if (r.mesh >= 0) {
+        j["mesh"] = r.mesh;
+        j["primitive"] = r.primitive;
+        j["levels"] = r.levels;
+      }
+      j["wavemesh"] = figures(r.wavemesh, r.vertices);
+      j["draco_cl7"] = figures(r.draco7, r.vertices);
+      j["draco_cl10"] = figures(r.draco10, r.vertices);
+      return j;
+    };
+    gltf::Json out = {{"file", cmd.input}, {"position_bits", cmd.position_bits}};
+    out["primitives"] = gltf::Json::array();
+    for (const gltf::PrimitiveComparison& r : rows) out["primitives"].push_back(row(r));
+    out["total"] = row(total);
+    std::printf("%s\n", out.dump().c_str());
+    return 0;
+  }
+  std::printf("%s: %d-bit positions; positions + connectivity of each distinct triangle primitive; bpv = bits per vertex,\n"
+              "decode = median time of a full decode in ms\n",
+              cmd.input.c_str(), cmd.position_bits);
+  std::printf("%-26s %8s %9s %12s | %9s %7s %7s | %9s %7s %7s | %9s %7s %7s\n", "primitive", "vertices", "triangles",
+              "uncompressed", "wavemesh", "bpv", "decode", "draco cl7", "bpv", "decode", "draco cl10", "bpv", "decode");
+  auto print = [](const std::string& name, const gltf::PrimitiveComparison& r) {
+    std::printf("%-26s %8" PRIu32 " %9" PRIu32 " %12" PRIu64, name.c_str(), r.vertices, r.triangles, r.uncompressed_bytes);
+    for (const gltf::CodecFigures* f : {&r.wavemesh, &r.draco7, &r.draco10}) {
+      if (f->ok) {
+        std::printf(" | %9" PRIu64 " %7.2f %7.3f", f->bytes, bitsPerVertex(f->bytes, r.vertices), f->decode_ms);
+      } else {
+        std::printf(" | %9s %7s %7s", "failed", "-", "-");
+      }
+    }
+    std::printf("\n");
+  };
+  for (const gltf::PrimitiveComparison& r : rows) print(pointerText(r.mesh, r.primitive), r);
+  print("total", total);
+  for (const gltf::PrimitiveComparison& r : rows) {
+    for (const auto& [name, f] : {std::pair<const char*, const gltf::CodecFigures*>{"wavemesh", &r.wavemesh},
+                                  {"draco cl7", &r.draco7}, {"draco cl10", &r.draco10}}) {
+      if (!f->ok) std::fprintf(stderr, "%s: %s %s failed: %s\n", kProgram, pointerText(r.mesh, r.primitive).c_str(), name, f->error.c_str());
+    }
   }
   return 0;
 }
@@ -371,6 +665,8 @@ int run(const Command& cmd) {
       return runDecode(cmd);
     case Verb::kInfo:
       return runInfo(cmd);
+    case Verb::kCompare:
+      return runCompare(cmd);
   }
   return 1;
 }

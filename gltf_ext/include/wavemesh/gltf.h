@@ -1,0 +1,232 @@
+// wavemesh_gltf: the glTF 2.0 extension EXT_wavemesh_compression (spec/EXT_wavemesh_compression/).
+//
+// Reads .gltf (external .bin files, data URIs) and .glb assets, compresses their triangle
+// primitives into progressive Wavemesh streams (or KHR_draco_mesh_compression streams), and
+// expands compressed primitives back into plain accessors, at full resolution or at any level
+// of the progressive stream. Everything else in the asset is kept as it was.
+//
+// Why nlohmann::json and not tinygltf (the design notes suggest tinygltf):
+//   - a compressed primitive without fallback has POSITION and indices accessors with no
+//     bufferView; tinygltf 2.7 rejects that ("invalid bufferView") while parsing, before any
+//     extension code could see the primitive, so it cannot load our own output;
+//   - tinygltf's Model is a lossy round trip of the JSON: it keeps extensions and extras, but
+//     drops unknown properties, rewrites defaults and reorders members, while this library
+//     promises that whatever it does not compress stays as written;
+//   - libdraco.so embeds and exports its own older tinygltf: a second copy in the same
+//     process crashes or binds to the wrong symbols unless it is hidden with care.
+// So the asset is the JSON document itself (nlohmann::ordered_json, member order kept) plus
+// the bytes of its buffers; this library edits only the objects it must (the compressed
+// primitives, their accessors, buffer views and buffers, and extensionsUsed/Required).
+// tinygltf is not used at all. Draco is used only through draco::Encoder / draco::Decoder on
+// bare streams, never through its glTF I/O.
+//
+// Errors carry a stable code in the style of glTF-Validator's issue codes ("BUFFER_MISSING",
+// "ACCESSOR_INVALID", ...), the JSON pointer of the object concerned, and a message. No
+// exception leaves this library (std::bad_alloc aside).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wavemesh/wavemesh.h"
+
+namespace wavemesh {
+namespace gltf {
+
+using Json = nlohmann::ordered_json;
+
+// The name of the extension, as it appears in extensionsUsed and on primitives.
+constexpr const char* kExtensionName = "EXT_wavemesh_compression";
+constexpr const char* kDracoExtensionName = "KHR_draco_mesh_compression";
+
+// A problem found in an asset or met while transforming it.
+struct Issue {
+  std::string code;     // stable, e.g. "BUFFER_MISSING"; see the list below
+  std::string pointer;  // JSON pointer of the object concerned ("/meshes/0/primitives/1"), or ""
+  std::string message;  // for people
+
+  std::string text() const { return pointer.empty() ? code + ": " + message : code + " at " + pointer + ": " + message; }
+};
+// Error codes:
+//   IO_ERROR              a file cannot be read or written
+//   INVALID_GLB           GLB framing (magic, version, lengths, chunks) is wrong
+//   INVALID_JSON          the JSON does not parse, or is not a glTF 2.0 document
+//   BUFFER_MISSING        a buffer's file or data URI cannot be loaded, or is shorter than byteLength
+//   BUFFER_VIEW_INVALID   a buffer view lies outside its buffer, or refers to no buffer
+//   ACCESSOR_INVALID      an accessor's type, count, bufferView or sparse part is impossible
+//   PRIMITIVE_INVALID     a primitive's attributes or indices are unusable (index out of range, ...)
+//   UNSUPPORTED_FEATURE   valid glTF this library cannot process (e.g. EXT_meshopt_compression)
+//   STREAM_INVALID        a compressed stream does not decode
+//   INVALID_ARGUMENT      an option is out of range
+// Warning codes:
+//   PRIMITIVE_NOT_COMPRESSED  a triangle primitive was left as it was (the message says why)
+//   LEVEL_CLAMPED             a primitive has fewer levels than asked for
+//   LEVEL_ATTRIBUTES_APPROXIMATE  at a coarse level some vertices got the attributes of
+//                             another vertex at the same position (see decodeAsset)
+
+struct Status {
+  Issue error;  // code empty: success
+
+  bool ok() const { return error.code.empty(); }
+  static Status Ok() { return {}; }
+  static Status Error(std::string code, std::string pointer, std::string message) {
+    return Status{Issue{std::move(code), std::move(pointer), std::move(message)}};
+  }
+};
+
+// A glTF asset in memory: the JSON document and the bytes of every buffer.
+struct Asset {
+  Json json;
+  std::vector<std::vector<uint8_t>> buffers;  // buffers[i]: the bytes of json["buffers"][i]
+  // Directory against which relative image URIs are resolved ("" = the current directory).
+  // writeAsset rewrites relative image URIs when it writes the asset to another directory.
+  std::string base_dir;
+};
+
+// Reads a .gltf (JSON, with its external buffers and data URIs) or .glb file, chosen by the
+// file's first bytes ("glTF" magic) rather than its name. Images are not read. Checks the
+// structure the library relies on: buffers present and long enough, buffer views inside
+// their buffers, accessors inside their buffer views.
+Status readAsset(const std::string& path, Asset* asset);
+
+// readAsset from bytes already in memory; external buffers are looked up in `base_dir`.
+Status parseAsset(const uint8_t* data, size_t size, const std::string& base_dir, Asset* asset);
+
+// Writes `asset` as .glb or .gltf, chosen by the extension of `path` (any case).
+//   .glb:  buffer 0 becomes the BIN chunk; other buffers go to "<stem>.<name>.bin" beside it.
+//   .gltf: buffer 0 goes to "<stem>.bin", buffer i > 0 to "<stem>.<name>.bin", where <name>
+//          is the buffer's "name" if it is a plain word, else its index.
+// Every file is written to a temporary name and renamed once all of them are complete, the
+// main file last: on failure nothing is left behind and an existing `path` is untouched.
+// `written` (may be null) receives the paths written, the main file first.
+Status writeAsset(const Asset& asset, const std::string& path, std::vector<std::string>* written = nullptr);
+
+// The asset as GLB bytes (buffer 0 in the BIN chunk; other buffers keep whatever URIs their
+// JSON has, which writeAsset would have set). For tests and in-memory pipelines.
+Status serializeGlb(const Asset& asset, std::vector<uint8_t>* out);
+
+// A minimal asset holding `mesh` as one triangle primitive (POSITION and indices), one mesh,
+// one node and one scene: how a raw mesh file enters the glTF path.
+Asset assetFromMesh(const wavemesh::Mesh& mesh);
+
+// ---- Compression -------------------------------------------------------------------------
+
+enum class Codec { kWavemesh, kDraco };
+
+struct EncodeOptions {
+  Codec codec = Codec::kWavemesh;
+  // Bits per coordinate of each primitive's own quantization grid (Draco's grid over the
+  // primitive's bounding box), 8..24.
+  int position_bits = 14;
+  // Keep the uncompressed POSITION and indices in a separate buffer (named "fallback") and
+  // list the extension in extensionsUsed only; without it, those accessors have no
+  // bufferView and the extension is also in extensionsRequired.
+  bool fallback = false;
+  // Draco only: compression level 0..10 (speed = 10 - level).
+  int draco_level = 7;
+};
+
+// What happened to one primitive.
+struct PrimitiveReport {
+  int mesh = 0;
+  int primitive = 0;
+  // "wavemesh", "draco", "same as /meshes/M/primitives/P" (identical accessors, one stream),
+  // "points", "lines" (passed through), or "uncompressed" (see the warnings).
+  std::string action;
+  uint32_t vertices = 0;   // vertices of the compressed mesh (referenced vertices only)
+  uint32_t triangles = 0;
+  uint64_t bytes = 0;      // compressed stream
+  int levels = 0;          // Wavemesh: levels in the stream, base included
+};
+
+struct Report {
+  std::vector<PrimitiveReport> primitives;
+  std::vector<Issue> warnings;
+};
+
+// Compresses every triangle primitive (modes 4, 5 and 6; strips and fans become lists) of
+// `asset` in place. Primitives already compressed (EXT_wavemesh_compression or
+// KHR_draco_mesh_compression) are decoded first and compressed again.
+//
+// Wavemesh: the stream holds POSITION and the triangles. Every other attribute (NORMAL,
+// TEXCOORD_n, COLOR_n, JOINTS_n, WEIGHTS_n, TANGENT, custom ones) and every morph target
+// keeps its exact values, rewritten in the decoded vertex order (found by decoding the
+// stream and matching decoded corners to input corners). Vertices no triangle uses are
+// dropped. A primitive whose corners cannot be matched is left uncompressed with a warning.
+//
+// Draco: every attribute goes into the Draco stream, POSITION quantized, the others without
+// quantization (exact). Primitives with morph targets are left uncompressed (warning).
+//
+// Points and lines pass through. Accessors shared with something that is not compressed the
+// same way are copied rather than changed. Buffers are rebuilt: buffer 0 holds all data,
+// buffer 1 the fallback data if any.
+Status encodeAsset(Asset* asset, const EncodeOptions& options, Report* report = nullptr);
+
+struct DecodeOptions {
+  // Level to decode, 0 being the base mesh; negative: the full (lossless) mesh. A primitive
+  // with fewer levels is decoded in full (warning LEVEL_CLAMPED).
+  int level = -1;
+};
+
+// Expands every EXT_wavemesh_compression and KHR_draco_mesh_compression primitive into plain
+// accessors (float POSITION with min/max, indices), removes the extensions from the
+// primitives and from extensionsUsed/Required, drops fallback data, and rebuilds buffers.
+// At a coarse level, POSITION, indices and every other attribute and morph target are those
+// of the level's vertices; the attributes of a vertex are those of the full-level vertex it
+// becomes (see spec/EXT_wavemesh_compression/README.md, "Attributes at coarse levels").
+Status decodeAsset(Asset* asset, const DecodeOptions& options = {}, Report* report = nullptr);
+
+// ---- Description -------------------------------------------------------------------------
+
+struct LevelSummary {
+  uint64_t byte_length = 0;  // bytes of this level's chunk (level 0: header + base mesh)
+  uint32_t vertices = 0;
+  uint32_t triangles = 0;
+};
+
+struct PrimitiveInfo {
+  int mesh = 0;
+  int primitive = 0;
+  int mode = 4;
+  std::string codec;       // "none", "EXT_wavemesh_compression" or "KHR_draco_mesh_compression"
+  uint32_t vertices = 0;   // POSITION accessor count
+  uint32_t triangles = 0;  // triangles drawn (indices / 3, or from the mode)
+  uint64_t bytes = 0;      // compressed: the stream's bufferView; none: POSITION + indices data
+  bool fallback = false;   // compressed with uncompressed fallback data
+  std::vector<LevelSummary> levels;  // EXT_wavemesh_compression only
+};
+
+// One entry per primitive, in mesh order. Fails only on a malformed asset.
+Status describeAsset(const Asset& asset, std::vector<PrimitiveInfo>* primitives);
+
+// ---- Comparison --------------------------------------------------------------------------
+
+// One codec's figures on one primitive: positions and connectivity only.
+struct CodecFigures {
+  bool ok = false;
+  std::string error;
+  uint64_t bytes = 0;
+  double decode_ms = 0;  // median over repeated full decodes
+};
+
+struct PrimitiveComparison {
+  int mesh = 0;
+  int primitive = 0;
+  uint32_t vertices = 0;   // referenced vertices
+  uint32_t triangles = 0;
+  uint64_t uncompressed_bytes = 0;  // float32 xyz + indices (uint16 when they fit, else uint32)
+  int levels = 0;                   // Wavemesh levels
+  CodecFigures wavemesh, draco7, draco10;
+};
+
+// Encodes the positions and triangles of every distinct triangle primitive (compressed ones
+// are decoded first) with Wavemesh and with Draco at compression levels 7 and 10 (Draco's
+// grid at the same bits, edgebreaker), and times full decodes of each stream.
+Status compareCodecs(const Asset& asset, int position_bits, std::vector<PrimitiveComparison>* rows);
+
+}  // namespace gltf
+}  // namespace wavemesh

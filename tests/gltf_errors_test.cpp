@@ -1,0 +1,258 @@
+// wavemesh_gltf on broken and unusual input: every failure is a Status with a stable code,
+// nothing crashes, and a failed write leaves no file behind. Assets are built here in
+// memory; files go to temporary folders only.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "wavemesh/gltf.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace gltf = wavemesh::gltf;
+using gltf::Json;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "wavemesh-gltf-err-XXXXXX").string();
+    std::vector<char> name(pattern.begin(), pattern.end());
+    name.push_back('\0');
+    path_ = ::mkdtemp(name.data()) ? std::string(name.data()) : std::string();
+  }
+  ~TempDir() {
+    std::error_code ec;
+    if (!path_.empty()) fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+  size_t entries() const {
+    size_t n = 0;
+    for (const auto& e : fs::directory_iterator(path_)) n += e.exists();
+    return n;
+  }
+
+ private:
+  std::string path_;
+};
+
+// A tetrahedron as one primitive, positions then uint16 indices in one buffer.
+gltf::Asset tetrahedron() {
+  wavemesh::Mesh mesh;
+  mesh.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  mesh.indices = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  return gltf::assetFromMesh(mesh);
+}
+
+std::string code(const gltf::Status& s) { return s.error.code; }
+
+gltf::Status parseText(const std::string& text, gltf::Asset* asset, const std::string& dir = "") {
+  return gltf::parseAsset(reinterpret_cast<const uint8_t*>(text.data()), text.size(), dir, asset);
+}
+
+TEST(GltfErrors, BrokenJson) {
+  gltf::Asset a;
+  gltf::Status s = parseText("{\"asset\": {\"version\": \"2.0\"", &a);
+  EXPECT_EQ(code(s), "INVALID_JSON");
+  EXPECT_FALSE(s.error.message.empty());
+  EXPECT_EQ(code(parseText("[1, 2]", &a)), "INVALID_JSON");
+  EXPECT_EQ(code(parseText("{\"asset\": {\"version\": \"1.0\"}}", &a)), "INVALID_JSON");
+  EXPECT_EQ(code(parseText("", &a)), "INVALID_JSON");
+  EXPECT_TRUE(parseText("{\"asset\": {\"version\": \"2.0\"}}", &a).ok());
+}
+
+TEST(GltfErrors, MissingAndShortBuffers) {
+  TempDir dir;
+  gltf::Asset a;
+  gltf::Status s = parseText(R"({"asset":{"version":"2.0"},"buffers":[{"uri":"nowhere.bin","byteLength":4}]})", &a, dir.file(""));
+  EXPECT_EQ(code(s), "BUFFER_MISSING");
+  EXPECT_NE(s.error.message.find("nowhere.bin"), std::string::npos);
+  EXPECT_EQ(s.error.pointer, "/buffers/0");
+  s = parseText(R"({"asset":{"version":"2.0"},"buffers":[{"uri":"data:application/octet-stream;base64,AAAA","byteLength":4}]})", &a);
+  EXPECT_EQ(code(s), "BUFFER_MISSING");  // 3 bytes
+  s = parseText(R"({"asset":{"version":"2.0"},"buffers":[{"uri":"data:application/octet-stream;base64,AAAAAA==","byteLength":4}]})", &a);
+  EXPECT_TRUE(s.ok()) << s.error.text();
+  s = parseText(R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":4}]})", &a);
+  EXPECT_EQ(code(s), "BUFFER_MISSING");
+  s = parseText(R"({"asset":{"version":"2.0"},"buffers":[{"uri":"https://example.com/a.bin","byteLength":4}]})", &a);
+  EXPECT_EQ(code(s), "BUFFER_MISSING");
+}
+
+TEST(GltfErrors, BadBufferViewsAndAccessors) {
+  gltf::Asset good = tetrahedron();
+  {
+    gltf::Asset a = good;
+    a.json["bufferViews"][0]["byteLength"] = 4096;
+    const gltf::Status s = gltf::encodeAsset(&a, {});
+    EXPECT_EQ(code(s), "BUFFER_VIEW_INVALID");
+    EXPECT_EQ(s.error.pointer, "/bufferViews/0");
+  }
+  {
+    gltf::Asset a = good;
+    a.json["accessors"][0]["count"] = 1000;
+    EXPECT_EQ(code(gltf::encodeAsset(&a, {})), "ACCESSOR_INVALID");
+  }
+  {
+    gltf::Asset a = good;
+    a.json["accessors"][0]["type"] = "VEC5";
+    EXPECT_EQ(code(gltf::encodeAsset(&a, {})), "ACCESSOR_INVALID");
+  }
+  {
+    gltf::Asset a = good;
+    a.json["accessors"][1]["bufferView"] = 7;
+    EXPECT_EQ(code(gltf::encodeAsset(&a, {})), "ACCESSOR_INVALID");
+  }
+  {
+    gltf::Asset a = good;
+    a.json["meshes"][0]["primitives"][0]["indices"] = 9;
+    EXPECT_EQ(code(gltf::encodeAsset(&a, {})), "ACCESSOR_INVALID");
+  }
+  {
+    // An index beyond the vertices.
+    gltf::Asset a = good;
+    const size_t offset = a.json["bufferViews"][1]["byteOffset"].get<size_t>();
+    a.buffers[0][offset] = 200;
+    const gltf::Status s = gltf::encodeAsset(&a, {});
+    EXPECT_EQ(code(s), "PRIMITIVE_INVALID");
+    EXPECT_EQ(s.error.pointer, "/meshes/0/primitives/0");
+  }
+  {
+    // A failed encode leaves the asset as it was.
+    gltf::Asset a = good;
+    a.json["accessors"][0]["count"] = 1000;
+    const Json before = a.json;
+    EXPECT_FALSE(gltf::encodeAsset(&a, {}).ok());
+    EXPECT_EQ(a.json, before);
+  }
+}
+
+TEST(GltfErrors, Unsupported) {
+  gltf::Asset a;
+  EXPECT_EQ(code(parseText(R"({"asset":{"version":"2.0"},"extensionsUsed":["EXT_meshopt_compression"],
+                                "extensionsRequired":["EXT_meshopt_compression"]})", &a)),
+            "UNSUPPORTED_FEATURE");
+  gltf::Asset t = tetrahedron();
+  gltf::EncodeOptions o;
+  o.position_bits = 30;
+  EXPECT_EQ(code(gltf::encodeAsset(&t, o)), "INVALID_ARGUMENT");
+}
+
+TEST(GltfErrors, GlbFraming) {
+  std::vector<uint8_t> glb;
+  ASSERT_TRUE(gltf::serializeGlb(tetrahedron(), &glb).ok());
+  gltf::Asset a;
+  ASSERT_TRUE(gltf::parseAsset(glb.data(), glb.size(), "", &a).ok());
+  for (size_t cut : {size_t{4}, size_t{12}, size_t{19}, glb.size() / 2, glb.size() - 1}) {
+    SCOPED_TRACE(cut);
+    const gltf::Status s = gltf::parseAsset(glb.data(), cut, "", &a);
+    EXPECT_EQ(code(s), "INVALID_GLB");
+  }
+  std::vector<uint8_t> longer = glb;
+  longer.push_back(0);
+  EXPECT_EQ(code(gltf::parseAsset(longer.data(), longer.size(), "", &a)), "INVALID_GLB");
+  std::vector<uint8_t> version = glb;
+  version[4] = 1;
+  EXPECT_EQ(code(gltf::parseAsset(version.data(), version.size(), "", &a)), "INVALID_GLB");
+  // Every truncation and a flipped byte anywhere: a Status, never a crash.
+  for (size_t cut = 0; cut < glb.size(); ++cut) gltf::parseAsset(glb.data(), cut, "", &a);
+  for (size_t i = 0; i < glb.size(); i += 7) {
+    std::vector<uint8_t> bad = glb;
+    bad[i] ^= 0x5A;
+    if (gltf::parseAsset(bad.data(), bad.size(), "", &a).ok()) {
+      gltf::Asset copy = a;
+      gltf::encodeAsset(&copy, {});
+      gltf::decodeAsset(&a);
+    }
+  }
+}
+
+TEST(GltfErrors, CorruptStream) {
+  gltf::Asset a = tetrahedron();
+  ASSERT_TRUE(gltf::encodeAsset(&a, {}).ok());
+  const Json& e = a.json["meshes"][0]["primitives"][0]["extensions"][gltf::kExtensionName];
+  const Json& view = a.json["bufferViews"][e["bufferView"].get<size_t>()];
+  const size_t offset = view.value("byteOffset", size_t{0});
+  {
+    gltf::Asset b = a;
+    b.buffers[0][offset] ^= 0xFF;  // magic
+    const gltf::Status s = gltf::decodeAsset(&b);
+    EXPECT_EQ(code(s), "STREAM_INVALID");
+    EXPECT_EQ(s.error.pointer, "/meshes/0/primitives/0/extensions/EXT_wavemesh_compression");
+  }
+  {
+    gltf::Asset b = a;
+    b.json["meshes"][0]["primitives"][0]["extensions"][gltf::kExtensionName]["levels"][0]["byteLength"] = 1;
+    EXPECT_EQ(code(gltf::decodeAsset(&b)), "STREAM_INVALID");
+  }
+  {
+    gltf::Asset b = a;
+    b.json["meshes"][0]["primitives"][0]["extensions"][gltf::kExtensionName]["attributes"]["NORMAL"] = 1;
+    EXPECT_EQ(code(gltf::decodeAsset(&b)), "UNSUPPORTED_FEATURE");
+  }
+  for (size_t i = 0; i < view["byteLength"].get<size_t>(); ++i) {
+    gltf::Asset b = a;
+    b.buffers[0][offset + i] ^= 0x21;
+    gltf::decodeAsset(&b);  // any Status, no crash
+  }
+}
+
+TEST(GltfErrors, LevelBeyondTheStream) {
+  gltf::Asset a = tetrahedron();
+  ASSERT_TRUE(gltf::encodeAsset(&a, {}).ok());
+  gltf::DecodeOptions o;
+  o.level = 50;
+  gltf::Report report;
+  ASSERT_TRUE(gltf::decodeAsset(&a, o, &report).ok());
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_EQ(report.warnings[0].code, "LEVEL_CLAMPED");
+}
+
+TEST(GltfErrors, WritesAreAllOrNothing) {
+  TempDir dir;
+  gltf::Asset a = tetrahedron();
+  ASSERT_TRUE(gltf::encodeAsset(&a, {}).ok());
+  // Unknown output extension, missing folder: nothing written.
+  EXPECT_EQ(code(gltf::writeAsset(a, dir.file("out.obj"))), "INVALID_ARGUMENT");
+  EXPECT_EQ(code(gltf::writeAsset(a, dir.file("missing/out.gltf"))), "IO_ERROR");
+  EXPECT_EQ(dir.entries(), 0u);
+  // An existing file survives a failed write over it.
+  {
+    std::ofstream(dir.file("keep.gltf")) << "old";
+  }
+  gltf::Asset broken = a;
+  broken.buffers.clear();  // buffers disagree with the JSON
+  EXPECT_FALSE(gltf::writeAsset(broken, dir.file("keep.gltf")).ok());
+  std::ifstream in(dir.file("keep.gltf"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "old");
+  EXPECT_EQ(dir.entries(), 1u);
+  // A good write: .gltf plus its .bin, nothing else.
+  std::vector<std::string> written;
+  ASSERT_TRUE(gltf::writeAsset(a, dir.file("good.gltf"), &written).ok());
+  EXPECT_EQ(written.size(), 2u);
+  EXPECT_EQ(dir.entries(), 3u);
+}
+
+// A POSITION accessor shared by a triangle primitive and a points primitive: the points
+// keep their data; an accessor used by an animation is not touched either.
+TEST(GltfErrors, SharedAccessorsKeepTheirOtherUsers) {
+  gltf::Asset a = tetrahedron();
+  Json& meshes = a.json["meshes"];
+  meshes[0]["primitives"].push_back(Json{{"attributes", {{"POSITION", 0}}}, {"mode", 0}});
+  gltf::Report report;
+  ASSERT_TRUE(gltf::encodeAsset(&a, {}, &report).ok());
+  const Json& points = a.json["meshes"][0]["primitives"][1];
+  const Json& triangles = a.json["meshes"][0]["primitives"][0];
+  EXPECT_TRUE(a.json["accessors"][points["attributes"]["POSITION"].get<size_t>()].contains("bufferView"));
+  EXPECT_FALSE(a.json["accessors"][triangles["attributes"]["POSITION"].get<size_t>()].contains("bufferView"));
+  gltf::Asset back = a;
+  ASSERT_TRUE(gltf::decodeAsset(&back).ok());
+  EXPECT_EQ(back.json["accessors"][back.json["meshes"][0]["primitives"][1]["attributes"]["POSITION"].get<size_t>()]["count"], 4);
+}
+
+}  // namespace
