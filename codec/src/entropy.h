@@ -146,7 +146,7 @@ struct UIntModel {
   BitModel high[kMaxLength][3];  // [length][first bit / second bit given first]
 
   void encode(RangeEncoder& rc, uint32_t value);
-  // Returns false when the coded length exceeds the possible maximum (corrupt data).
+  // Returns false when the decoded value exceeds 2^32 - 1 (corrupt data).
   bool decode(RangeDecoder& rc, uint32_t* value);
 };
 
