@@ -24,7 +24,6 @@ struct UnionFind {
 };
 
 inline uint32_t nextCorner(uint32_t c) { return c % 3 == 2 ? c - 2 : c + 1; }
-inline uint32_t prevCorner(uint32_t c) { return c % 3 == 0 ? c + 2 : c - 1; }
 
 }  // namespace
 
@@ -157,7 +156,6 @@ ManifoldCut cutToManifold(const uint32_t* indices, size_t triangleCount, uint32_
     }
     if (!changed) break;
   }
-  (void)prevCorner;
   cut.vertexCount = static_cast<uint32_t>(cut.original.size());
   cut.triangles = std::move(cornerVertex);
   return cut;
