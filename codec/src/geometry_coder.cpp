@@ -6,7 +6,7 @@
 namespace wavemesh {
 namespace {
 
-constexpr size_t kSearchSample = 1024;  // vertices the encoder's predictor choice looks at
+constexpr size_t kSearchSample = 256;  // vertices the encoder's predictor choice looks at
 
 inline int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 

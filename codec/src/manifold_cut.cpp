@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "mesh_topology.h"
+
 namespace wavemesh {
 namespace {
 
@@ -45,6 +47,29 @@ ManifoldCut cutToManifold(const uint32_t* indices, size_t triangleCount, uint32_
   }
   for (uint32_t v = 0; v < vertexCount; ++v)
     if (onSide[v] && !onSurface[v]) cut.extraVertices.push_back(v);
+
+  // Most inputs are oriented manifolds already: then the cut is only a renumbering by first
+  // appearance (what the general path below gives them too), found at the cost of one
+  // adjacency build.
+  {
+    std::vector<int32_t> id(vertexCount, -1);
+    std::vector<uint32_t> local(tris.size());
+    for (size_t c = 0; c < tris.size(); ++c) {
+      int32_t& slot = id[tris[c]];
+      if (slot < 0) {
+        slot = static_cast<int32_t>(cut.original.size());
+        cut.original.push_back(tris[c]);
+      }
+      local[c] = static_cast<uint32_t>(slot);
+    }
+    Topology topo;
+    if (topo.build(local, static_cast<uint32_t>(cut.original.size()))) {
+      cut.vertexCount = static_cast<uint32_t>(cut.original.size());
+      cut.triangles = std::move(local);
+      return cut;
+    }
+    cut.original.clear();
+  }
 
   // 2. Group half-edges by undirected edge (counting sort on the smaller endpoint, then sort
   //    each small bucket by the larger one).
