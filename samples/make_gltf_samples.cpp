@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sample_folder.h"
 #include "wavemesh/gltf.h"
 
 namespace {
@@ -270,17 +271,9 @@ struct Sample {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s FOLDER\n", argc > 0 ? argv[0] : "wavemesh-make-gltf-samples");
-    return 2;
-  }
-  const std::filesystem::path folder = argv[1];
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (ec) {
-    std::fprintf(stderr, "cannot create %s: %s\n", folder.string().c_str(), ec.message().c_str());
-    return 1;
-  }
+  std::filesystem::path folder;
+  const int rc = wavemesh_samples::prepareOutputFolder(argc, argv, "wavemesh-make-gltf-samples", &folder);
+  if (rc != 0) return rc;
   const Sample samples[] = {{"uv-sphere.gltf", uvSphere}, {"morph-blob.glb", morphBlob}, {"mixed-modes.gltf", mixedModes}};
   int failures = 0;
   for (const Sample& s : samples) {

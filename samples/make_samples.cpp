@@ -8,6 +8,7 @@
 
 #include "mesh_generators.h"
 #include "mesh_io.h"
+#include "sample_folder.h"
 
 namespace {
 
@@ -19,17 +20,10 @@ struct Sample {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s FOLDER\n", argc > 0 ? argv[0] : "wavemesh-make-samples");
-    return 2;
-  }
-  const std::filesystem::path folder = argv[1];
+  std::filesystem::path folder;
+  const int rc = wavemesh_samples::prepareOutputFolder(argc, argv, "wavemesh-make-samples", &folder);
+  if (rc != 0) return rc;
   std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (ec) {
-    std::fprintf(stderr, "cannot create %s: %s\n", folder.string().c_str(), ec.message().c_str());
-    return 1;
-  }
   const std::vector<Sample> samples = {
       // Irregular closed genus-0 mesh, valences 3 to 12, on a bumpy sphere.
       {"bumpy-sphere.obj", wavemesh_test::randomIrregular(2500, 2024)},

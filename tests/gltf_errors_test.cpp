@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "gltf_test_util.h"
 #include "wavemesh/gltf.h"
 
 namespace {
@@ -18,28 +19,7 @@ namespace fs = std::filesystem;
 namespace gltf = wavemesh::gltf;
 using gltf::Json;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "wavemesh-gltf-err-XXXXXX").string();
-    std::vector<char> name(pattern.begin(), pattern.end());
-    name.push_back('\0');
-    path_ = ::mkdtemp(name.data()) ? std::string(name.data()) : std::string();
-  }
-  ~TempDir() {
-    std::error_code ec;
-    if (!path_.empty()) fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-  size_t entries() const {
-    size_t n = 0;
-    for (const auto& e : fs::directory_iterator(path_)) n += e.exists();
-    return n;
-  }
-
- private:
-  std::string path_;
-};
+using wavemesh_test::TempDir;
 
 // A tetrahedron as one primitive, positions then uint16 indices in one buffer.
 gltf::Asset tetrahedron() {
@@ -67,7 +47,7 @@ TEST(GltfErrors, BrokenJson) {
 }
 
 TEST(GltfErrors, MissingAndShortBuffers) {
-  TempDir dir;
+  TempDir dir("wavemesh-gltf-err");
   gltf::Asset a;
   gltf::Status s = parseText(R"({"asset":{"version":"2.0"},"buffers":[{"uri":"nowhere.bin","byteLength":4}]})", &a, dir.file(""));
   EXPECT_EQ(code(s), "BUFFER_MISSING");
@@ -213,7 +193,7 @@ TEST(GltfErrors, LevelBeyondTheStream) {
 }
 
 TEST(GltfErrors, WritesAreAllOrNothing) {
-  TempDir dir;
+  TempDir dir("wavemesh-gltf-err");
   gltf::Asset a = tetrahedron();
   ASSERT_TRUE(gltf::encodeAsset(&a, {}).ok());
   // Unknown output extension, missing folder: nothing written.

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "gltf_test_util.h"
 #include "wavemesh/gltf.h"
 #include "wavemesh/wavemesh.h"
 
@@ -78,24 +79,7 @@ std::vector<std::string> assetsIn(const std::string& dir, bool recursive) {
   return out;
 }
 
-// A fresh temporary folder, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "wavemesh-gltf-XXXXXX").string();
-    std::vector<char> name(pattern.begin(), pattern.end());
-    name.push_back('\0');
-    path_ = ::mkdtemp(name.data()) ? std::string(name.data()) : std::string();
-  }
-  ~TempDir() {
-    std::error_code ec;
-    if (!path_.empty()) fs::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using wavemesh_test::TempDir;
 
 // ---- Reading accessors (independently of the library) ------------------------------------
 

@@ -84,17 +84,25 @@ std::string lowerExtension(const std::string& path) {
 // ------------------------------------------------------------------------------------------
 // Number parsing (locale-independent, whole token or nothing)
 
-// Parses a float the way strtof would (round to nearest, overflow to +-inf, underflow to
-// zero or a subnormal) but only accepts a token made entirely of one number.
-bool parseFloat(std::string_view token, float* out) {
+// Drops one leading '+' (from_chars takes no plus sign). False where what is left cannot be
+// a number for that reason: nothing, a second '+', or "+-1".
+bool skipPlusSign(const char** b, const char* e) {
+  if (*b != e && **b == '+') {
+    ++*b;
+    if (*b != e && **b == '-') return false;
+  }
+  return *b != e && **b != '+';
+}
+
+// Parses a float or double the way strtof/strtod would (round to nearest, overflow to +-inf,
+// underflow to zero or a subnormal) but only accepts a token made entirely of one number.
+template <typename Real>
+bool parseReal(std::string_view token, Real* out) {
+  static_assert(std::is_same_v<Real, float> || std::is_same_v<Real, double>);
   const char* b = token.data();
   const char* e = b + token.size();
-  if (b != e && *b == '+') {  // from_chars takes no plus sign; "+-1" is no number either
-    ++b;
-    if (b != e && *b == '-') return false;
-  }
-  if (b == e || *b == '+') return false;
-  float v = 0;
+  if (!skipPlusSign(&b, e)) return false;
+  Real v = 0;
   auto r = std::from_chars(b, e, v, std::chars_format::general);
   if (r.ptr != e) return false;
   if (r.ec == std::errc()) {
@@ -102,47 +110,28 @@ bool parseFloat(std::string_view token, float* out) {
     return true;
   }
   if (r.ec != std::errc::result_out_of_range) return false;
-  // Out of float range: the syntax is fine, let strtof round it (to +-inf or +-0/subnormal).
+  // Out of range: the syntax is fine, let strtof/strtod round it (to +-inf or +-0/subnormal).
   std::string copy(b, e);
   char* end = nullptr;
-  float w = std::strtof(copy.c_str(), &end);
+  Real w;
+  if constexpr (std::is_same_v<Real, float>) {
+    w = std::strtof(copy.c_str(), &end);
+  } else {
+    w = std::strtod(copy.c_str(), &end);
+  }
   if (end != copy.c_str() + copy.size()) return false;
   *out = w;
   return true;
 }
 
-bool parseDouble(std::string_view token, double* out) {
-  const char* b = token.data();
-  const char* e = b + token.size();
-  if (b != e && *b == '+') {
-    ++b;
-    if (b != e && *b == '-') return false;
-  }
-  if (b == e || *b == '+') return false;
-  double v = 0;
-  auto r = std::from_chars(b, e, v, std::chars_format::general);
-  if (r.ptr != e) return false;
-  if (r.ec == std::errc()) {
-    *out = v;
-    return true;
-  }
-  if (r.ec != std::errc::result_out_of_range) return false;
-  std::string copy(b, e);
-  char* end = nullptr;
-  double w = std::strtod(copy.c_str(), &end);
-  if (end != copy.c_str() + copy.size()) return false;
-  *out = w;
-  return true;
-}
+bool parseFloat(std::string_view token, float* out) { return parseReal(token, out); }
+
+bool parseDouble(std::string_view token, double* out) { return parseReal(token, out); }
 
 bool parseInt(std::string_view token, int64_t* out) {
   const char* b = token.data();
   const char* e = b + token.size();
-  if (b != e && *b == '+') {
-    ++b;
-    if (b != e && *b == '-') return false;
-  }
-  if (b == e || *b == '+') return false;
+  if (!skipPlusSign(&b, e)) return false;
   int64_t v = 0;
   auto r = std::from_chars(b, e, v, 10);
   if (r.ec != std::errc() || r.ptr != e) return false;
@@ -1216,15 +1205,11 @@ void appendUint(std::string* out, uint64_t v) {
   out->append(buf, r.ptr);
 }
 
-void formatObj(const Mesh& mesh, std::string* out) {
-  out->reserve(mesh.positions.size() * 14 + mesh.indices.size() * 8 + 64);
-  *out += "# wavemesh: ";
-  appendUint(out, mesh.vertexCount());
-  *out += " vertices, ";
-  appendUint(out, mesh.triangleCount());
-  *out += " triangles\n";
+// The text writers' body lines: one "PREFIXx y z" line a vertex, one "PREFIXa b c" line a
+// triangle with the indices counted from `first_index` (1 for OBJ, 0 for OFF).
+void appendVertexLines(const Mesh& mesh, const char* prefix, std::string* out) {
   for (size_t v = 0; v < mesh.vertexCount(); ++v) {
-    *out += "v ";
+    *out += prefix;
     appendFloat(out, mesh.positions[3 * v]);
     *out += ' ';
     appendFloat(out, mesh.positions[3 * v + 1]);
@@ -1232,15 +1217,29 @@ void formatObj(const Mesh& mesh, std::string* out) {
     appendFloat(out, mesh.positions[3 * v + 2]);
     *out += '\n';
   }
+}
+
+void appendTriangleLines(const Mesh& mesh, const char* prefix, uint64_t first_index, std::string* out) {
   for (size_t t = 0; t < mesh.triangleCount(); ++t) {
-    *out += "f ";
-    appendUint(out, uint64_t(mesh.indices[3 * t]) + 1);
+    *out += prefix;
+    appendUint(out, uint64_t(mesh.indices[3 * t]) + first_index);
     *out += ' ';
-    appendUint(out, uint64_t(mesh.indices[3 * t + 1]) + 1);
+    appendUint(out, uint64_t(mesh.indices[3 * t + 1]) + first_index);
     *out += ' ';
-    appendUint(out, uint64_t(mesh.indices[3 * t + 2]) + 1);
+    appendUint(out, uint64_t(mesh.indices[3 * t + 2]) + first_index);
     *out += '\n';
   }
+}
+
+void formatObj(const Mesh& mesh, std::string* out) {
+  out->reserve(mesh.positions.size() * 14 + mesh.indices.size() * 8 + 64);
+  *out += "# wavemesh: ";
+  appendUint(out, mesh.vertexCount());
+  *out += " vertices, ";
+  appendUint(out, mesh.triangleCount());
+  *out += " triangles\n";
+  appendVertexLines(mesh, "v ", out);
+  appendTriangleLines(mesh, "f ", 1, out);
 }
 
 void formatOff(const Mesh& mesh, std::string* out) {
@@ -1250,23 +1249,8 @@ void formatOff(const Mesh& mesh, std::string* out) {
   *out += ' ';
   appendUint(out, mesh.triangleCount());
   *out += " 0\n";
-  for (size_t v = 0; v < mesh.vertexCount(); ++v) {
-    appendFloat(out, mesh.positions[3 * v]);
-    *out += ' ';
-    appendFloat(out, mesh.positions[3 * v + 1]);
-    *out += ' ';
-    appendFloat(out, mesh.positions[3 * v + 2]);
-    *out += '\n';
-  }
-  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
-    *out += "3 ";
-    appendUint(out, mesh.indices[3 * t]);
-    *out += ' ';
-    appendUint(out, mesh.indices[3 * t + 1]);
-    *out += ' ';
-    appendUint(out, mesh.indices[3 * t + 2]);
-    *out += '\n';
-  }
+  appendVertexLines(mesh, "", out);
+  appendTriangleLines(mesh, "3 ", 0, out);
 }
 
 void appendLE32(std::string* out, uint32_t v) {

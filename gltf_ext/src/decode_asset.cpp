@@ -17,8 +17,6 @@ namespace {
 
 using Storage = AccessorEditor::Storage;
 
-std::string statusText(const wavemesh::Status& s) { return s.message.empty() ? "codec error" : s.message; }
-
 bool hasExtension(const Json& p, const char* name) {
   return p.contains("extensions") && p["extensions"].is_object() && p["extensions"].contains(name);
 }
@@ -44,10 +42,7 @@ class Decoder {
         report_->primitives.push_back(r);
       }
     }
-    std::sort(report_->primitives.begin(), report_->primitives.end(),
-              [](const PrimitiveReport& a, const PrimitiveReport& b) {
-                return a.mesh != b.mesh ? a.mesh < b.mesh : a.primitive < b.primitive;
-              });
+    sortByPrimitive(&report_->primitives);
   }
 
  private:
@@ -249,13 +244,7 @@ void decodeInPlace(Asset* asset, const DecodeOptions& options, Report* report) {
 }  // namespace detail
 
 Status decodeAsset(Asset* asset, const DecodeOptions& options, Report* report) {
-  Report local;
-  Report* r = report ? report : &local;
-  *r = Report();
-  Asset work = *asset;
-  Status s = detail::guarded([&] { detail::decodeInPlace(&work, options, r); });
-  if (s.ok()) *asset = std::move(work);
-  return s;
+  return detail::runOnCopy(&detail::decodeInPlace, asset, options, report);
 }
 
 }  // namespace gltf

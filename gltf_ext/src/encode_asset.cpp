@@ -19,8 +19,6 @@ namespace {
 
 using Storage = AccessorEditor::Storage;
 
-std::string statusText(const wavemesh::Status& s) { return s.message.empty() ? "codec error" : s.message; }
-
 class Encoder {
  public:
   Encoder(Workspace& ws, const EncodeOptions& options, Report* report)
@@ -55,10 +53,7 @@ class Encoder {
         report_->primitives.push_back(copy);
       }
     }
-    std::sort(report_->primitives.begin(), report_->primitives.end(),
-              [](const PrimitiveReport& a, const PrimitiveReport& b) {
-                return a.mesh != b.mesh ? a.mesh < b.mesh : a.primitive < b.primitive;
-              });
+    sortByPrimitive(&report_->primitives);
     return any;
   }
 
@@ -269,13 +264,7 @@ Status encodeAsset(Asset* asset, const EncodeOptions& options, Report* report) {
     return Status::Error("INVALID_ARGUMENT", "", "position bits must be in 8..24, not " + std::to_string(options.position_bits));
   if (options.draco_level < 0 || options.draco_level > 10)
     return Status::Error("INVALID_ARGUMENT", "", "the Draco level must be in 0..10");
-  Report local;
-  Report* r = report ? report : &local;
-  *r = Report();
-  Asset work = *asset;
-  Status s = detail::guarded([&] { detail::encodeInPlace(&work, options, r); });
-  if (s.ok()) *asset = std::move(work);
-  return s;
+  return detail::runOnCopy(&detail::encodeInPlace, asset, options, report);
 }
 
 }  // namespace gltf

@@ -3,6 +3,11 @@
 // it was).
 #pragma once
 
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "gltf_common.h"
 
 namespace wavemesh {
@@ -11,6 +16,29 @@ namespace detail {
 
 void decodeInPlace(Asset* asset, const DecodeOptions& options, Report* report);
 void encodeInPlace(Asset* asset, const EncodeOptions& options, Report* report);
+
+// What a public entry point does around its pass: clears `report` (or uses a local one when
+// it is null), runs `pass` on a copy of *asset and keeps the copy only when the pass succeeds.
+template <typename Options>
+Status runOnCopy(void (*pass)(Asset*, const Options&, Report*), Asset* asset, const Options& options, Report* report) {
+  Report local;
+  Report* r = report ? report : &local;
+  *r = Report();
+  Asset work = *asset;
+  Status s = guarded([&] { pass(&work, options, r); });
+  if (s.ok()) *asset = std::move(work);
+  return s;
+}
+
+// The message of a codec Status, for an issue or a warning.
+inline std::string statusText(const wavemesh::Status& s) { return s.message.empty() ? "codec error" : s.message; }
+
+// Puts the per-primitive rows of a report in (mesh, primitive) order.
+inline void sortByPrimitive(std::vector<PrimitiveReport>* primitives) {
+  std::sort(primitives->begin(), primitives->end(), [](const PrimitiveReport& a, const PrimitiveReport& b) {
+    return a.mesh != b.mesh ? a.mesh < b.mesh : a.primitive < b.primitive;
+  });
+}
 
 }  // namespace detail
 }  // namespace gltf
