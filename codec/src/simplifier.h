@@ -1,13 +1,17 @@
 // One level of subdivision inversion (encoder only): finds a coarser mesh whose irregular
 // 1:4 / 1:3 / 1:2 / 1:1 refinement (refinement.h) is exactly the given mesh.
 //
-// Every removed vertex (a child) splits one coarse edge whose endpoints are its parents.
-// The search follows the paper: seed groups of four faces with an irregular vertex at a
-// corner, each grown with 4:1 merges only; then seeds without that condition; then the
-// irregular growth of all regions with 3:1, 2:1 and 1:1 merges. Each connected component is
-// seeded on its own. Whatever the greedy growth cannot finish is repaired locally: a child
-// whose surroundings cannot be completed is kept as a vertex, and the faces around it pass
-// 1:1, so a level always covers every face. Time is linear in the size of the level.
+// Every removed vertex (a child) splits one coarse edge whose endpoints are its parents, or
+// is the centre of a 1:3 split of a coarse face (a vertex of valence 3, which can never split
+// an edge). The search follows the paper: seed groups of four faces with an irregular vertex
+// at a corner, each grown with 4:1 merges only; then seeds without that condition; then the
+// irregular growth of all regions with 3:1, 2:1, swap (two coarse faces and one edge flip)
+// and 1:1 merges, children finished first, a look-ahead keeping every unfinished child
+// finishable, and equally good merges chosen by geometry (children near the middle of their
+// edge). Each connected component is seeded on its own. What the greedy growth cannot finish
+// is repaired locally: an unfinished child is finished with any valid merge, or else kept as
+// a vertex and the merge that made it a child is redone without it, so a failure does not
+// cascade and a level always covers every face. Time is linear in the size of the level.
 #pragma once
 
 #include <cstddef>
