@@ -314,7 +314,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   if (!s.ok()) return s;
 
   const std::vector<uint32_t> triangles = spatiallySorted(mesh.indices, q, options.position_bits);
-  const ManifoldCut cut = cutToManifold(triangles.data(), triangles.size() / 3, static_cast<uint32_t>(vertexCount));
+  ManifoldCut cut = cutToManifold(triangles.data(), triangles.size() / 3, static_cast<uint32_t>(vertexCount));
   if (cut.vertexCount > kMaxVertices)  // copies made by the cut count against the limit too
     return Status::Error(StatusCode::kInvalidArgument, "the mesh is larger than the codec's limits once made manifold");
   std::vector<int32_t> globalPositions(size_t{cut.vertexCount} * 3);
@@ -330,7 +330,12 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     std::vector<uint32_t> local = current;
     const std::vector<uint32_t> ids = compact(&local, &scratch);
     Topology topo;
-    if (!topo.build(local, static_cast<uint32_t>(ids.size()))) break;
+    if (levels.empty() && cut.hasTopology) {  // the cut built it already (compact() is the identity here)
+      topo = std::move(cut.topology);
+      topo.triangles = &local;
+    } else if (!topo.build(local, static_cast<uint32_t>(ids.size()))) {
+      break;
+    }
     std::vector<int32_t> localPositions(3 * ids.size());
     for (size_t k = 0; k < ids.size(); ++k)
       for (int ax = 0; ax < 3; ++ax) localPositions[3 * k + ax] = globalPositions[3 * ids[k] + ax];

@@ -62,10 +62,10 @@ ManifoldCut cutToManifold(const uint32_t* indices, size_t triangleCount, uint32_
       }
       local[c] = static_cast<uint32_t>(slot);
     }
-    Topology topo;
-    if (topo.build(local, static_cast<uint32_t>(cut.original.size()))) {
+    if (cut.topology.build(local, static_cast<uint32_t>(cut.original.size()))) {
       cut.vertexCount = static_cast<uint32_t>(cut.original.size());
       cut.triangles = std::move(local);
+      cut.hasTopology = true;
       return cut;
     }
     cut.original.clear();

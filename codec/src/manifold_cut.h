@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "mesh_topology.h"
+
 namespace wavemesh {
 
 struct ManifoldCut {
@@ -17,6 +19,8 @@ struct ManifoldCut {
   std::vector<uint32_t> original;      // manifold vertex -> input vertex
   std::vector<uint32_t> sideTriangles; // triangles with a repeated vertex, input vertex ids
   std::vector<uint32_t> extraVertices; // input vertices used by side triangles only
+  Topology topology;                   // of `triangles` when the input was manifold already
+  bool hasTopology = false;            // (its .triangles pointer must be rebound)
 };
 
 // `indices` holds 3 * triangleCount ids below `vertexCount`. Unreferenced vertices are dropped.
