@@ -26,6 +26,8 @@ namespace {
 // (its vertices numbered by first appearance in `fine`, as compact() gives them).
 struct PyramidLevel {
   std::vector<uint32_t> fine;
+  Topology topology;               // of `fine` in local ids, kept from simplification
+                                   // (writeLevels takes it; rebind .triangles before use)
   std::vector<uint32_t> children;  // (child, parent, parent) triples
   std::vector<uint32_t> centres;   // (centre, a, b, c) with (a, b, c) the coarse face
 };
@@ -204,7 +206,7 @@ struct WrittenLevels {
 };
 
 // Writes the pyramid coarse to fine. levels[0] is the finest step; `base` the coarsest mesh.
-void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint32_t>& base,
+void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>& base,
                  const std::vector<int32_t>& globalPositions, uint32_t globalCount, int bits,
                  const std::function<void(double)>& progress, WrittenLevels* w) {
   w->decToGlobal.clear();
@@ -224,14 +226,16 @@ void writeLevels(const std::vector<PyramidLevel>& levels, const std::vector<uint
   Topology topo;
   bool ok = topo.build(current, static_cast<uint32_t>(w->decToGlobal.size()));
   for (int i = static_cast<int>(levels.size()) - 1; i >= 0; --i) {
-    const PyramidLevel& level = levels[i];
+    PyramidLevel& level = levels[i];
     const uint32_t coarseVertices = static_cast<uint32_t>(w->decToGlobal.size());
-    Topology fineTopo;
     std::vector<uint32_t> fineLocal = level.fine;
     const std::vector<uint32_t> fineIds = compact(&fineLocal, &scratch);
     for (uint32_t k = 0; k < fineIds.size(); ++k) globalToFine[fineIds[k]] = static_cast<int32_t>(k);
-    // Validated when the pyramid was built; this is the same mesh in the same numbering.
-    ok = ok && fineTopo.build(fineLocal, static_cast<uint32_t>(fineIds.size()), false);
+    // The pyramid's adjacency of this mesh, in the same numbering (built again only when a
+    // failed attempt already used it up).
+    Topology fineTopo = std::move(level.topology);
+    fineTopo.triangles = &fineLocal;
+    if (fineTopo.twin.size() != fineLocal.size()) ok = ok && fineTopo.build(fineLocal, static_cast<uint32_t>(fineIds.size()), false);
 
     std::vector<uint8_t> conn, geom;
     RefinedLevel refined;
@@ -353,6 +357,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     }
     current.clear();
     for (uint32_t v : simplified.coarse) current.push_back(ids[v]);
+    level.topology = std::move(topo);
     levels.push_back(std::move(level));
     if (options.progress) options.progress(0.5 * (1.0 - static_cast<double>(current.size()) / cut.triangles.size()));
   }
