@@ -13,7 +13,7 @@
 //   4. one diagonal bit per coarse face with exactly two split edges, faces in order.
 //   5. edge flips: for each face with exactly one split edge (faces in order) that is not yet
 //      part of a flip, its two unsplit edges are candidates when the face beyond is unsplit
-//      or has one split edge and is not part of a flip either. With a candidate, a flip bit;
+//      (and has no centre) or has one split edge, and is not part of a flip either. With a candidate, a flip bit;
 //      with two and a flip, a side bit (1: the edge v3 v1, 0: the edge v2 v3). A flipped
 //      edge (a, b) between fine faces (a, b, p) and (b, a, q) becomes (p, q): the faces
 //      become (a, q, p) and (q, b, p).
