@@ -239,6 +239,21 @@ TEST(RoundTripOptions, DefaultOptionsAreFourteenBits) {
   EXPECT_TRUE(isLossless(mesh, out, 14));
 }
 
+TEST(RoundTripOptions, MidpointOnlyPredictionIsLosslessAndCostsMoreOnASmoothMesh) {
+  const Mesh mesh = torus(64, 128);
+  std::vector<uint8_t> adaptive, midpoint;
+  EncodeOptions options;
+  options.position_bits = 14;
+  ASSERT_TRUE(isOk(wavemesh::encode(mesh, options, &adaptive)));
+  options.prediction = EncodeOptions::Prediction::kMidpointOnly;
+  ASSERT_TRUE(isOk(wavemesh::encode(mesh, options, &midpoint)));
+  DecodedMesh out;
+  ASSERT_TRUE(isOk(decodeExact(midpoint.data(), midpoint.size(), &out)));
+  EXPECT_TRUE(isLossless(mesh, out, 14));
+  // On a smooth surface the curvature-aware predictors must beat the parents' midpoint.
+  EXPECT_LT(adaptive.size(), midpoint.size());
+}
+
 TEST(RoundTripOptions, ProgressReportsFractionsInOrder) {
   const Mesh mesh = randomIrregular(5000, 4);
   EncodeOptions options;

@@ -207,8 +207,10 @@ struct WrittenLevels {
 
 // Writes the pyramid coarse to fine. levels[0] is the finest step; `base` the coarsest mesh.
 void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>& base,
-                 const std::vector<int32_t>& globalPositions, uint32_t globalCount, int bits,
-                 const std::function<void(double)>& progress, WrittenLevels* w) {
+                 const std::vector<int32_t>& globalPositions, uint32_t globalCount, const EncodeOptions& options,
+                 WrittenLevels* w) {
+  const int bits = options.position_bits;
+  const bool midpointOnly = options.prediction == EncodeOptions::Prediction::kMidpointOnly;
   w->decToGlobal.clear();
   std::vector<uint32_t> current = base;
   std::vector<int32_t> scratch(globalCount, -1);
@@ -274,7 +276,7 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
       pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
     {
       RangeEncoder rc(&geom);
-      encodeLevelGeometry(rc, geometryModels, {current, topo, refined, refined.topology, bits}, pos);
+      encodeLevelGeometry(rc, geometryModels, {current, topo, refined, refined.topology, bits}, pos, midpointOnly);
       rc.finish();
     }
     std::vector<uint8_t> chunk;
@@ -286,7 +288,7 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     current = std::move(refined.triangles);
     topo = std::move(refined.topology);
     topo.triangles = &current;
-    if (progress) progress(0.5 + 0.5 * (levels.size() - i) / levels.size());
+    if (options.progress) options.progress(0.5 + 0.5 * (levels.size() - i) / levels.size());
   }
 }
 
@@ -366,7 +368,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   WrittenLevels written;
   for (;;) {
     written = WrittenLevels();
-    writeLevels(levels, current, globalPositions, cut.vertexCount, options.position_bits, options.progress, &written);
+    writeLevels(levels, current, globalPositions, cut.vertexCount, options, &written);
     if (written.failedLevel < 0) break;
     current = std::move(levels[written.failedLevel].fine);
     levels.resize(written.failedLevel);

@@ -231,7 +231,7 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
 }  // namespace
 
 void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGeometry& g,
-                         const std::vector<int32_t>& pos) {
+                         const std::vector<int32_t>& pos, bool midpointOnly) {
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
   // Choose predictor and correction with the smallest estimated cost (sum of the residuals'
@@ -257,8 +257,8 @@ void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGe
   };
   int bestPredictor = kMidpoint, bestCorrection = 0;
   uint64_t bestCost = UINT64_MAX;
-  for (int p = 0; p < kPredictorCount; ++p)
-    for (int corr = 0; corr < kCorrectionCount; ++corr) {
+  for (int p = 0; p < (midpointOnly ? 1 : kPredictorCount); ++p)
+    for (int corr = 0; corr < (midpointOnly ? 1 : kCorrectionCount); ++corr) {
       const uint64_t c = cost(p, corr, bestCost);
       if (c < bestCost) bestCost = c, bestPredictor = p, bestCorrection = corr;
     }

@@ -60,10 +60,11 @@ struct ResidualContext {
   bool flip;
 };
 
-// Encoder: picks the cheapest predictor and correction, writes them and the residuals.
-// `positions` holds the coarse vertices followed by the new ones (their actual positions).
+// Encoder: picks the cheapest predictor and correction (or, with `midpointOnly`, the
+// midpoint without correction), writes them and the residuals. `positions` holds the coarse
+// vertices followed by the new ones (their actual positions).
 void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGeometry& g,
-                         const std::vector<int32_t>& positions);
+                         const std::vector<int32_t>& positions, bool midpointOnly);
 
 // Decoder: reads the level's geometry and appends the new vertices to `positions`. Returns
 // false if a decoded coordinate falls outside the grid (corrupt stream).

@@ -59,6 +59,12 @@ struct EncodeOptions {
   int position_bits = 14;
   // Upper bound on the number of refinement levels (the pyramid may stop earlier).
   int max_levels = 60;
+  // Geometry prediction. kAdaptive (the default) picks, level by level, the cheapest of the
+  // codec's predictors; kMidpointOnly predicts every new vertex by the midpoint of its
+  // parents (face centres by the centroid), as the published Wavemesh does. It exists to
+  // measure what the better predictors bring; its streams decode like any other.
+  enum class Prediction { kAdaptive, kMidpointOnly };
+  Prediction prediction = Prediction::kAdaptive;
   // Called now and then with the fraction of the work done (0..1); may be empty.
   std::function<void(double)> progress;
 };
