@@ -348,7 +348,7 @@ TEST(Header, BadMagicIsBadHeader) {
 
 TEST(Header, OtherVersionIsUnsupported) {
   const Encoded e = encodeNamed("irregular_200");
-  for (int version : {0, wavemesh::kVersion + 1, 0x7F, 0xFF}) {
+  for (int version : {0, wavemesh::kVersion - 1, wavemesh::kVersion + 1, 0x7F, 0xFF}) {
     SCOPED_TRACE("version " + std::to_string(version));
     std::vector<uint8_t> bytes = e.bytes;
     bytes[4] = static_cast<uint8_t>(version);

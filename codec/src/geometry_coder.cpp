@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <memory>
 
 namespace wavemesh {
 namespace {
@@ -25,19 +26,62 @@ inline int64_t apexAcross(const std::vector<uint32_t>& tri, const Topology& topo
   return t < 0 ? -1 : static_cast<int64_t>(tri[prevHalfEdge(t)]);
 }
 
-// Coarse-mesh prediction of every new vertex (edge vertices: midpoint or butterfly; centres:
-// centroid), 3 per vertex in new-vertex order.
-void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, bool butterfly,
-                       std::vector<int32_t>* out) {
+// A value 0, 1 or 2 as two decisions: nonzero, then which.
+void encodeTernary(RangeEncoder& rc, BitModel* m, int v) {
+  rc.encode(m[0], v != 0);
+  if (v != 0) rc.encode(m[1], v == 2);
+}
+int decodeTernary(RangeDecoder& rc, BitModel* m) {
+  return rc.decode(m[0]) ? 1 + rc.decode(m[1]) : 0;
+}
+
+// Components of n shifted right (rounding towards zero) until the largest is below 2^15, so
+// that products with coordinates stay far inside 64 bits.
+void scaleBelow15(int64_t* n) {
+  const int64_t big = std::max({std::llabs(n[0]), std::llabs(n[1]), std::llabs(n[2])});
+  int shift = 0;
+  while ((big >> shift) >= (int64_t{1} << 15)) ++shift;
+  for (int ax = 0; ax < 3; ++ax) n[ax] = n[ax] >= 0 ? n[ax] >> shift : -((-n[ax]) >> shift);
+}
+
+// Normal of every coarse vertex for the Hermite stencil: the sum of the area vectors of its
+// faces (each shifted right by 2 * bits - 34 when bits > 17, so that sums over any valence
+// stay in 64 bits), scaled below 2^15.
+std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int32_t>& pos) {
+  const std::vector<uint32_t>& tri = g.coarse;
+  const int shift = std::max(0, 2 * g.bits - 34);
+  std::vector<int64_t> n(3 * static_cast<size_t>(g.coarseTopo.vertexEdge.size()), 0);
+  for (size_t f = 0; f < tri.size(); f += 3) {
+    const uint32_t a = tri[f], b = tri[f + 1], c = tri[f + 2];
+    int64_t u[3], w[3];
+    for (int ax = 0; ax < 3; ++ax) {
+      u[ax] = int64_t{pos[3 * b + ax]} - pos[3 * a + ax];
+      w[ax] = int64_t{pos[3 * c + ax]} - pos[3 * a + ax];
+    }
+    int64_t fn[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    for (int ax = 0; ax < 3; ++ax) fn[ax] = fn[ax] >= 0 ? fn[ax] >> shift : -((-fn[ax]) >> shift);
+    for (uint32_t v : {a, b, c})
+      for (int ax = 0; ax < 3; ++ax) n[3 * v + ax] += fn[ax];
+  }
+  for (size_t v = 0; v < n.size(); v += 3) scaleBelow15(&n[v]);
+  return n;
+}
+
+// Coarse-mesh prediction of every new vertex, 3 per vertex in new-vertex order. Edge
+// vertices: the midpoint, the butterfly or the Hermite midpoint of their edge; centres: the
+// centroid of their face.
+void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, int stencil, std::vector<int32_t>* out) {
   const std::vector<uint32_t>& tri = g.coarse;
   const std::vector<int32_t>& splitEdge = g.level.splitEdge;
   out->resize((splitEdge.size() + g.level.centreFace.size()) * 3);
+  std::vector<int64_t> normals;
+  if (stencil == kHermite) normals = vertexNormals(g, pos);
   for (size_t k = 0; k < splitEdge.size(); ++k) {
     const int32_t h = splitEdge[k];
     const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
     int32_t* p = &(*out)[3 * k];
     const int32_t t = g.coarseTopo.twin[h];
-    if (butterfly && t >= 0) {
+    if (stencil == kButterfly && t >= 0) {
       const uint32_t c = tri[prevHalfEdge(h)], d = tri[prevHalfEdge(t)];
       const int64_t w[4] = {apexAcross(tri, g.coarseTopo, nextHalfEdge(h)), apexAcross(tri, g.coarseTopo, prevHalfEdge(h)),
                             apexAcross(tri, g.coarseTopo, nextHalfEdge(t)), apexAcross(tri, g.coarseTopo, prevHalfEdge(t))};
@@ -50,6 +94,27 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
         }
         continue;
       }
+    }
+    if (stencil == kHermite) {
+      // The middle of the cubic from a to b whose end tangents are b - a projected onto the
+      // tangent planes of a and b: (a + b) / 2 + ((d.nb) nb / |nb|^2 - (d.na) na / |na|^2) / 8,
+      // d = b - a; each projection rounded in 1/16, the sum in units.
+      const int64_t d[3] = {int64_t{pos[3 * b]} - pos[3 * a], int64_t{pos[3 * b + 1]} - pos[3 * a + 1],
+                            int64_t{pos[3 * b + 2]} - pos[3 * a + 2]};
+      int64_t e[3] = {0, 0, 0};
+      for (int end = 0; end < 2; ++end) {
+        const int64_t* n = &normals[3 * (end ? b : a)];
+        const int64_t nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        if (nn == 0) continue;
+        const int64_t dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+        for (int ax = 0; ax < 3; ++ax) {
+          const int64_t term = floorDiv(32 * dn * n[ax] + nn, 2 * nn);
+          e[ax] += end ? term : -term;
+        }
+      }
+      for (int ax = 0; ax < 3; ++ax)
+        p[ax] = static_cast<int32_t>(floorDiv(64 * (int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) + e[ax] + 64, 128));
+      continue;
     }
     for (int ax = 0; ax < 3; ++ax) p[ax] = static_cast<int32_t>(floorDiv(int64_t{pos[3 * a + ax]} + pos[3 * b + ax], 2));
   }
@@ -139,26 +204,23 @@ void edgeNormal(const LevelGeometry& g, const std::vector<int32_t>& pos, int32_t
 // Prediction of new vertex k (id firstNew + k) under `predictor` and `correction`, clamped
 // to the grid. `coarse` holds the coarse predictions of the predictor's family, `residuals`
 // the residuals against them of the vertices before k.
-void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t firstNew, size_t k, int predictor,
+void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t firstNew, size_t k, int rule,
              int correction, const std::vector<int32_t>& coarse, const std::vector<int32_t>& residuals, int32_t* out) {
   int64_t p[3] = {coarse[3 * k], coarse[3 * k + 1], coarse[3 * k + 2]};
   const bool edgeVertex = k < g.level.splitEdge.size();
-  if (edgeVertex && predictor == kParallelogram) {
+  if (edgeVertex && rule == kParallelogram) {
     int64_t q[3];
     if (parallelogram(g, pos, firstNew + static_cast<uint32_t>(k), q))
       for (int ax = 0; ax < 3; ++ax) p[ax] = q[ax];
   }
-  if (edgeVertex && predictor == kBlend) {
-    // Along the surface the centroid of the known fine neighbours, across it the butterfly:
+  if (edgeVertex && rule == kBlend) {
+    // Along the surface the centroid of the known fine neighbours, across it the stencil:
     // p + (c - p) - n (n . (c - p)) / (n . n), n the coarse normal scaled below 2^15.
     int64_t c[3];
     if (neighbourCentroid(g, pos, firstNew + static_cast<uint32_t>(k), c)) {
       int64_t n[3];
       edgeNormal(g, pos, g.level.splitEdge[k], n);
-      int64_t big = std::max({std::llabs(n[0]), std::llabs(n[1]), std::llabs(n[2])});
-      int shift = 0;
-      while ((big >> shift) >= (int64_t{1} << 15)) ++shift;
-      for (int ax = 0; ax < 3; ++ax) n[ax] = n[ax] >= 0 ? n[ax] >> shift : -((-n[ax]) >> shift);
+      scaleBelow15(n);
       const int64_t nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
       const int64_t d[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
       const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
@@ -183,6 +245,44 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
   }
   const int64_t maxq = (int64_t{1} << g.bits) - 1;
   for (int ax = 0; ax < 3; ++ax) out[ax] = static_cast<int32_t>(std::clamp<int64_t>(p[ax], 0, maxq));
+}
+
+// Prediction of the normal-most residual from the two along-surface ones (link/2 times the
+// value that puts the residual vector in the plane normal to c.normal).
+int64_t linkedPrediction(const ResidualContext& c, int link, int64_t rb, int64_t rc) {
+  const int64_t na = c.normal[c.order[0]];
+  if (link == 0 || na == 0) return 0;
+  static const int kScale[4] = {0, 2, 3, 4};
+  int64_t num = -kScale[link] * (int64_t{c.normal[c.order[1]]} * rb + int64_t{c.normal[c.order[2]]} * rc);
+  int64_t den = 4 * na;
+  if (den < 0) num = -num, den = -den;
+  return floorDiv(2 * num + den, 2 * den);
+}
+
+// Activity class of a coded value from the values of the same vertex coded before it: none
+// for the first along-surface one, the first's bit length for the second, the larger of the
+// two for the normal-most one; capped.
+int activity(int role, int64_t c1, int64_t c2) {
+  const uint64_t m = role == 1 ? 0 : role == 2 ? std::llabs(c1) : std::max(std::llabs(c1), std::llabs(c2));
+  return std::min(bitLength(m), GeometryModels::kActivityClasses - 1);
+}
+
+// The three coded values of residual r (by axis) under context c and link: the two
+// along-surface residuals, then the normal-most one minus its linked prediction, signed.
+void codedResidual(const ResidualContext& c, int link, const int32_t* r, int64_t* out) {
+  out[1] = r[c.order[1]];
+  out[2] = r[c.order[2]];
+  const int64_t d = r[c.order[0]] - linkedPrediction(c, link, out[1], out[2]);
+  out[0] = c.flip ? -d : d;
+}
+
+// Codes the residual r (by axis) of one vertex: the along-surface values, then the
+// normal-most one, each with the models of its role, length bucket and activity.
+void encodeResidual(RangeEncoder& rc, GeometryModels& models, const ResidualContext& c, int link, const int32_t* r) {
+  int64_t coded[3];
+  codedResidual(c, link, r, coded);
+  for (int role : {1, 2, 0})
+    models.residual[role][c.bucket][activity(role, coded[1], coded[2])].encode(rc, static_cast<int32_t>(coded[role]));
 }
 
 std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int32_t>& pos) {
@@ -210,6 +310,9 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
     rc.flip = n[axis] < 0;
     rc.order[1] = static_cast<uint8_t>((axis + 1) % 3);
     rc.order[2] = static_cast<uint8_t>((axis + 2) % 3);
+    int64_t scaled[3] = {n[0], n[1], n[2]};
+    scaleBelow15(scaled);
+    for (int ax = 0; ax < 3; ++ax) rc.normal[ax] = static_cast<int32_t>(scaled[ax]);
     return rc;
   };
   for (int32_t h : g.level.splitEdge) {
@@ -234,78 +337,94 @@ void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGe
                          const std::vector<int32_t>& pos, bool midpointOnly) {
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
-  // Choose predictor and correction with the smallest estimated cost (sum of the residuals'
-  // bit lengths). All positions are known here, so every candidate is evaluated directly.
-  std::vector<int32_t> coarse[2], residuals[2];
-  for (int b = 0; b < 2; ++b) {
-    coarsePredictions(g, pos, b == 1, &coarse[b]);
-    residuals[b].resize(3 * count);
-    for (size_t i = 0; i < 3 * count; ++i) residuals[b][i] = pos[3 * firstNew + i] - coarse[b][i];
-  }
-  // Every combination, each evaluation stopping once it exceeds the best so far. Large
-  // levels are judged on a regular sample of about kSearchSample vertices.
-  const size_t stride = std::max<size_t>(1, count / kSearchSample);
-  auto cost = [&](int p, int corr, uint64_t bound) {
-    const int family = p == kMidpoint ? 0 : 1;
-    uint64_t sum = 0;
-    for (size_t k = 0; k < count && sum < bound; k += stride) {
-      int32_t q[3];
-      predict(g, pos, firstNew, k, p, corr, coarse[family], residuals[family], q);
-      for (int ax = 0; ax < 3; ++ax) sum += bitLength(static_cast<uint32_t>(std::abs(pos[3 * (firstNew + k) + ax] - q[ax])));
-    }
-    return sum;
-  };
-  int bestPredictor = kMidpoint, bestCorrection = 0;
-  uint64_t bestCost = UINT64_MAX;
-  for (int p = 0; p < (midpointOnly ? 1 : kPredictorCount); ++p)
-    for (int corr = 0; corr < (midpointOnly ? 1 : kCorrectionCount); ++corr) {
-      const uint64_t c = cost(p, corr, bestCost);
-      if (c < bestCost) bestCost = c, bestPredictor = p, bestCorrection = corr;
-    }
-  rc.encode(models.predictor[0], bestPredictor >> 1);
-  rc.encode(models.predictor[1 + (bestPredictor >> 1)], bestPredictor & 1);
-  rc.encode(models.correction[0], bestCorrection != 0);
-  if (bestCorrection != 0) rc.encode(models.correction[1], bestCorrection == 2);
-
-  const int family = bestPredictor == kMidpoint ? 0 : 1;
   const std::vector<ResidualContext> contexts = residualContexts(g, pos);
-  for (size_t k = 0; k < count; ++k) {
+  std::vector<int32_t> coarse[kStencilCount], residuals[kStencilCount];
+  const int stencils = midpointOnly ? 1 : kStencilCount;
+  for (int st = 0; st < stencils; ++st) {
+    coarsePredictions(g, pos, st, &coarse[st]);
+    residuals[st].resize(3 * count);
+    for (size_t i = 0; i < 3 * count; ++i) residuals[st][i] = pos[3 * firstNew + i] - coarse[st][i];
+  }
+  // Every choice is judged by coding a regular sample of about kSearchSample vertices with
+  // a copy of the models as they stand, and keeping the one that gives the fewest bytes:
+  // first stencil, rule and correction (with a middle link), then the link.
+  const size_t stride = std::max<size_t>(1, count / kSearchSample);
+  auto residualsOf = [&](int st, int ru, int corr, size_t k, int32_t* r) {
     int32_t q[3];
-    predict(g, pos, firstNew, k, bestPredictor, bestCorrection, coarse[family], residuals[family], q);
-    for (int role = 0; role < 3; ++role) {
-      const int ax = contexts[k].order[role];
-      const int32_t r = pos[3 * (firstNew + k) + ax] - q[ax];
-      models.residual[role][contexts[k].bucket].encode(rc, role == 0 && contexts[k].flip ? -r : r);
+    predict(g, pos, firstNew, k, ru, corr, coarse[st], residuals[st], q);
+    for (int ax = 0; ax < 3; ++ax) r[ax] = pos[3 * (firstNew + k) + ax] - q[ax];
+  };
+  std::unique_ptr<GeometryModels> trial(new GeometryModels);
+  std::vector<uint8_t> scratch;
+  auto trialBytes = [&](int st, int ru, int corr, int link) {
+    *trial = models;
+    scratch.clear();
+    RangeEncoder trc(&scratch);
+    for (size_t k = 0; k < count; k += stride) {
+      int32_t r[3];
+      residualsOf(st, ru, corr, k, r);
+      encodeResidual(trc, *trial, contexts[k], link, r);
     }
+    trc.finish();
+    return scratch.size();
+  };
+  int stencil = kMidpoint, rule = kCoarseOnly, correction = 0, link = 0;
+  if (!midpointOnly) {
+    size_t best = SIZE_MAX;
+    for (int st = 0; st < kStencilCount; ++st)
+      for (int ru = 0; ru < kFineRuleCount; ++ru)
+        for (int corr = 0; corr < kCorrectionCount; ++corr) {
+          const size_t bytes = trialBytes(st, ru, corr, 2);
+          if (bytes < best) best = bytes, stencil = st, rule = ru, correction = corr;
+        }
+    best = SIZE_MAX;
+    for (int li = 0; li < kLinkCount; ++li) {
+      const size_t bytes = trialBytes(stencil, rule, correction, li);
+      if (bytes < best) best = bytes, link = li;
+    }
+  }
+
+  encodeTernary(rc, models.stencil, stencil);
+  encodeTernary(rc, models.rule, rule);
+  encodeTernary(rc, models.correction, correction);
+  rc.encode(models.link[0], link >> 1);
+  rc.encode(models.link[1], link & 1);
+  for (size_t k = 0; k < count; ++k) {
+    int32_t r[3];
+    residualsOf(stencil, rule, correction, k, r);
+    encodeResidual(rc, models, contexts[k], link, r);
   }
 }
 
 bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
                          std::vector<int32_t>* pos) {
-  int predictor = rc.decode(models.predictor[0]) << 1;
-  predictor |= rc.decode(models.predictor[1 + (predictor >> 1)]);
-  int correction = rc.decode(models.correction[0]);
-  if (correction) correction = 1 + rc.decode(models.correction[1]);
+  const int stencil = decodeTernary(rc, models.stencil);
+  const int rule = decodeTernary(rc, models.rule);
+  const int correction = decodeTernary(rc, models.correction);
+  int link = rc.decode(models.link[0]) << 1;
+  link |= rc.decode(models.link[1]);
 
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos->size() / 3);
   std::vector<int32_t> coarse, residuals(3 * count);
-  coarsePredictions(g, *pos, predictor != kMidpoint, &coarse);
+  coarsePredictions(g, *pos, stencil, &coarse);
   const std::vector<ResidualContext> contexts = residualContexts(g, *pos);
   const int64_t maxq = (int64_t{1} << g.bits) - 1;
   pos->resize(pos->size() + 3 * count);
   for (size_t k = 0; k < count; ++k) {
     int32_t q[3];
-    predict(g, *pos, firstNew, k, predictor, correction, coarse, residuals, q);
+    predict(g, *pos, firstNew, k, rule, correction, coarse, residuals, q);
+    const ResidualContext& c = contexts[k];
+    int32_t coded[3];
+    for (int role : {1, 2, 0})
+      if (!models.residual[role][c.bucket][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
+    const int64_t d = c.flip ? -int64_t{coded[0]} : int64_t{coded[0]};
+    const int64_t r[3] = {d + linkedPrediction(c, link, coded[1], coded[2]), coded[1], coded[2]};
     int32_t* v = &(*pos)[3 * (firstNew + k)];
     for (int role = 0; role < 3; ++role) {
-      const int ax = contexts[k].order[role];
-      int32_t r;
-      if (!models.residual[role][contexts[k].bucket].decode(rc, &r)) return false;
-      if (role == 0 && contexts[k].flip) r = -r;
-      const int64_t x = int64_t{q[ax]} + r;
+      const int64_t x = int64_t{q[c.order[role]]} + r[role];
       if (x < 0 || x > maxq) return false;
-      v[ax] = static_cast<int32_t>(x);
+      v[c.order[role]] = static_cast<int32_t>(x);
     }
     for (int ax = 0; ax < 3; ++ax) residuals[3 * k + ax] = v[ax] - coarse[3 * k + ax];
   }

@@ -29,15 +29,25 @@
 
 namespace wavemesh {
 
-enum Predictor : int { kMidpoint = 0, kButterfly = 1, kParallelogram = 2, kBlend = 3, kPredictorCount = 4 };
+// Coarse stencils and fine rules, each chosen per level.
+enum Stencil : int { kMidpoint = 0, kButterfly = 1, kHermite = 2, kStencilCount = 3 };
+enum FineRule : int { kCoarseOnly = 0, kParallelogram = 1, kBlend = 2, kFineRuleCount = 3 };
 // Neighbour correction: none, 1/2 or 1/4 of the mean residual of the neighbours.
 constexpr int kCorrectionCount = 3;
+// Tangent-plane link: the residual across the surface is predicted as 0, 1/2 or 1 times
+// what keeps the residual vector in the coarse tangent plane (see ResidualContext).
+constexpr int kLinkCount = 4;
 
 struct GeometryModels {
   static constexpr int kLengthBuckets = 20;
-  BitModel predictor[3];  // binary tree over the four predictors
+  BitModel stencil[2];     // each of these three: nonzero?, then 1 or 2
+  BitModel rule[2];
   BitModel correction[2];
-  SIntModel residual[3][kLengthBuckets];  // [role: normal, tangent, tangent][edge length bucket]
+  BitModel link[2];  // binary tree over the kLinkCount tangent-plane links
+  static constexpr int kActivityClasses = 3;
+  // [role: normal, tangent, tangent][edge length bucket][activity: bit length of the
+  // residuals of the vertex coded before, capped]
+  SIntModel residual[3][kLengthBuckets][kActivityClasses];
 };
 
 // What both sides know when the geometry of a level is coded.
@@ -50,14 +60,17 @@ struct LevelGeometry {
 };
 
 // How the residual of a new vertex is coded: the bit length of its coarse edge (for a
-// centre, of its face's first edge) selects the models, and the axes are coded normal-most
-// first (the axis where the coarse faces' normal is largest), so that each model sees
-// residuals of one role: across the surface or along it. The normal-most residual is coded
-// with the sign of the normal on that axis, so that "outwards" is one sign everywhere.
+// centre, of its face's first edge) selects the models, and each model sees residuals of
+// one role: across the surface (the normal-most axis, where the coarse faces' normal n is
+// largest) or along it (the other two). The two along-surface residuals are coded first;
+// the normal-most one is then predicted from them so that the residual vector lies in the
+// coarse tangent plane, r_a = -(n_b r_b + n_c r_c) / n_a, scaled by the level's link, and the
+// difference is coded with the sign of n_a, so that "outwards" is one sign everywhere.
 struct ResidualContext {
   uint8_t bucket;
-  uint8_t order[3];
+  uint8_t order[3];  // normal-most axis, then the two others
   bool flip;
+  int32_t normal[3];  // n scaled below 2^15, by axis
 };
 
 // Encoder: picks the cheapest predictor and correction (or, with `midpointOnly`, the
