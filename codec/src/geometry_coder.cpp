@@ -35,12 +35,12 @@ int decodeTernary(RangeDecoder& rc, BitModel* m) {
   return rc.decode(m[0]) ? 1 + rc.decode(m[1]) : 0;
 }
 
-// Components of n shifted right (rounding towards zero) until the largest is below 2^15, so
-// that products with coordinates stay far inside 64 bits.
-void scaleBelow15(int64_t* n) {
+// Components of n shifted right (rounding towards zero) until the largest is below
+// 2^bits, so that the products made with them stay inside 64 bits.
+void scaleBelow(int64_t* n, int bits) {
   const int64_t big = std::max({std::llabs(n[0]), std::llabs(n[1]), std::llabs(n[2])});
   int shift = 0;
-  while ((big >> shift) >= (int64_t{1} << 15)) ++shift;
+  while ((big >> shift) >= (int64_t{1} << bits)) ++shift;
   for (int ax = 0; ax < 3; ++ax) n[ax] = n[ax] >= 0 ? n[ax] >> shift : -((-n[ax]) >> shift);
 }
 
@@ -63,7 +63,7 @@ std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int
     for (uint32_t v : {a, b, c})
       for (int ax = 0; ax < 3; ++ax) n[3 * v + ax] += fn[ax];
   }
-  for (size_t v = 0; v < n.size(); v += 3) scaleBelow15(&n[v]);
+  for (size_t v = 0; v < n.size(); v += 3) scaleBelow(&n[v], 15);
   return n;
 }
 
@@ -220,7 +220,7 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
     if (neighbourCentroid(g, pos, firstNew + static_cast<uint32_t>(k), c)) {
       int64_t n[3];
       edgeNormal(g, pos, g.level.splitEdge[k], n);
-      scaleBelow15(n);
+      scaleBelow(n, 15);
       const int64_t nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
       const int64_t d[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
       const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
@@ -276,6 +276,39 @@ void codedResidual(const ResidualContext& c, int link, const int32_t* r, int64_t
   out[0] = c.flip ? -d : d;
 }
 
+// What a level uses for the new vertices of one edge class.
+struct LevelChoice {
+  int stencil = kMidpoint, rule = kCoarseOnly, correction = 0, link = 0;
+};
+
+void writeChoice(RangeEncoder& rc, GeometryModels& m, int cl, const LevelChoice& ch) {
+  encodeTernary(rc, m.stencil[cl], ch.stencil);
+  encodeTernary(rc, m.rule[cl], ch.rule);
+  encodeTernary(rc, m.correction[cl], ch.correction);
+  rc.encode(m.link[cl][0], ch.link >> 1);
+  rc.encode(m.link[cl][1], ch.link & 1);
+}
+
+LevelChoice readChoice(RangeDecoder& rc, GeometryModels& m, int cl) {
+  LevelChoice ch;
+  ch.stencil = decodeTernary(rc, m.stencil[cl]);
+  ch.rule = decodeTernary(rc, m.rule[cl]);
+  ch.correction = decodeTernary(rc, m.correction[cl]);
+  ch.link = rc.decode(m.link[cl][0]) << 1;
+  ch.link |= rc.decode(m.link[cl][1]);
+  return ch;
+}
+
+// The coarse prediction of every new vertex under its class's stencil.
+void mixedPredictions(const std::vector<ResidualContext>& contexts, const LevelChoice* choice,
+                      const std::vector<int32_t>* coarse, std::vector<int32_t>* out) {
+  out->resize(3 * contexts.size());
+  for (size_t k = 0; k < contexts.size(); ++k) {
+    const std::vector<int32_t>& from = coarse[choice[contexts[k].edgeClass].stencil];
+    for (int ax = 0; ax < 3; ++ax) (*out)[3 * k + ax] = from[3 * k + ax];
+  }
+}
+
 // Codes the residual r (by axis) of one vertex: the along-surface values, then the
 // normal-most one, each with the models of its role, length bucket and activity.
 void encodeResidual(RangeEncoder& rc, GeometryModels& models, const ResidualContext& c, int link, const int32_t* r) {
@@ -283,6 +316,18 @@ void encodeResidual(RangeEncoder& rc, GeometryModels& models, const ResidualCont
   codedResidual(c, link, r, coded);
   for (int role : {1, 2, 0})
     models.residual[role][c.bucket][activity(role, coded[1], coded[2])].encode(rc, static_cast<int32_t>(coded[role]));
+}
+
+// True if faces of area vectors n1 and n2 meet at more than about 37 degrees (the cosine
+// of their normals below 4/5), or one of them is degenerate.
+bool sharpDihedral(const int64_t* n1, const int64_t* n2) {
+  int64_t u[3] = {n1[0], n1[1], n1[2]}, v[3] = {n2[0], n2[1], n2[2]};
+  scaleBelow(u, 13);
+  scaleBelow(v, 13);
+  const int64_t uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const int64_t uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  if (uu == 0 || vv == 0) return true;
+  return uv <= 0 || 25 * uv * uv < 16 * uu * vv;
 }
 
 std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int32_t>& pos) {
@@ -300,6 +345,7 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
   };
   auto make = [&](uint32_t a, uint32_t b, const int64_t* n) {
     ResidualContext rc;
+    rc.edgeClass = 0;
     uint32_t len = 0;
     for (int ax = 0; ax < 3; ++ax) len = std::max<uint32_t>(len, static_cast<uint32_t>(std::llabs(at(a, ax) - at(b, ax))));
     rc.bucket = static_cast<uint8_t>(std::min(bitLength(len), GeometryModels::kLengthBuckets - 1));
@@ -311,17 +357,20 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
     rc.order[1] = static_cast<uint8_t>((axis + 1) % 3);
     rc.order[2] = static_cast<uint8_t>((axis + 2) % 3);
     int64_t scaled[3] = {n[0], n[1], n[2]};
-    scaleBelow15(scaled);
+    scaleBelow(scaled, 15);
     for (int ax = 0; ax < 3; ++ax) rc.normal[ax] = static_cast<int32_t>(scaled[ax]);
     return rc;
   };
   for (int32_t h : g.level.splitEdge) {
     const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
-    int64_t n[3] = {0, 0, 0};
-    addNormal(a, b, tri[prevHalfEdge(h)], n);
+    int64_t n1[3] = {0, 0, 0}, n2[3] = {0, 0, 0};
+    addNormal(a, b, tri[prevHalfEdge(h)], n1);
     const int32_t t = g.coarseTopo.twin[h];
-    if (t >= 0) addNormal(b, a, tri[prevHalfEdge(t)], n);
-    out.push_back(make(a, b, n));
+    if (t >= 0) addNormal(b, a, tri[prevHalfEdge(t)], n2);
+    const int64_t n[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
+    ResidualContext c = make(a, b, n);
+    c.edgeClass = t < 0 || sharpDihedral(n1, n2);
+    out.push_back(c);
   }
   for (uint32_t f : g.level.centreFace) {
     int64_t n[3] = {0, 0, 0};
@@ -345,76 +394,96 @@ void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGe
     residuals[st].resize(3 * count);
     for (size_t i = 0; i < 3 * count; ++i) residuals[st][i] = pos[3 * firstNew + i] - coarse[st][i];
   }
-  // Every choice is judged by coding a regular sample of about kSearchSample vertices with
-  // a copy of the models as they stand, and keeping the one that gives the fewest bytes:
-  // first stencil, rule and correction (with a middle link), then the link.
-  const size_t stride = std::max<size_t>(1, count / kSearchSample);
-  auto residualsOf = [&](int st, int ru, int corr, size_t k, int32_t* r) {
+  // Each class's choice is judged by coding a regular sample of about kSearchSample of its
+  // vertices with a copy of the models as they stand, keeping the one that gives the fewest
+  // bytes: first stencil, rule and correction (with a middle link), then the link. (The
+  // neighbour correction is judged with the neighbours' residuals of the same stencil.)
+  auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, const std::vector<int32_t>& re, size_t k,
+                         int32_t* r) {
     int32_t q[3];
-    predict(g, pos, firstNew, k, ru, corr, coarse[st], residuals[st], q);
+    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, q);
     for (int ax = 0; ax < 3; ++ax) r[ax] = pos[3 * (firstNew + k) + ax] - q[ax];
   };
   std::unique_ptr<GeometryModels> trial(new GeometryModels);
   std::vector<uint8_t> scratch;
-  auto trialBytes = [&](int st, int ru, int corr, int link) {
+  std::vector<size_t> members;
+  auto trialBytes = [&](const LevelChoice& ch) {
     *trial = models;
     scratch.clear();
     RangeEncoder trc(&scratch);
-    for (size_t k = 0; k < count; k += stride) {
+    for (size_t k : members) {
       int32_t r[3];
-      residualsOf(st, ru, corr, k, r);
-      encodeResidual(trc, *trial, contexts[k], link, r);
+      residualsOf(ch, coarse[ch.stencil], residuals[ch.stencil], k, r);
+      encodeResidual(trc, *trial, contexts[k], ch.link, r);
     }
     trc.finish();
     return scratch.size();
   };
-  int stencil = kMidpoint, rule = kCoarseOnly, correction = 0, link = 0;
-  if (!midpointOnly) {
-    size_t best = SIZE_MAX;
-    for (int st = 0; st < kStencilCount; ++st)
-      for (int ru = 0; ru < kFineRuleCount; ++ru)
-        for (int corr = 0; corr < kCorrectionCount; ++corr) {
-          const size_t bytes = trialBytes(st, ru, corr, 2);
-          if (bytes < best) best = bytes, stencil = st, rule = ru, correction = corr;
+  LevelChoice choice[GeometryModels::kEdgeClasses];
+  size_t classCount[GeometryModels::kEdgeClasses] = {};
+  for (const ResidualContext& c : contexts) ++classCount[c.edgeClass];
+  for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl) {
+    if (midpointOnly || classCount[cl] == 0) continue;
+    members.clear();
+    const size_t stride = std::max<size_t>(1, classCount[cl] / kSearchSample);
+    for (size_t k = 0, seen = 0; k < count; ++k)
+      if (contexts[k].edgeClass == cl && seen++ % stride == 0) members.push_back(k);
+    LevelChoice& best = choice[cl];
+    size_t bestBytes = SIZE_MAX;
+    LevelChoice ch;
+    ch.link = 2;
+    for (ch.stencil = 0; ch.stencil < kStencilCount; ++ch.stencil)
+      for (ch.rule = 0; ch.rule < kFineRuleCount; ++ch.rule)
+        for (ch.correction = 0; ch.correction < kCorrectionCount; ++ch.correction) {
+          const size_t bytes = trialBytes(ch);
+          if (bytes < bestBytes) bestBytes = bytes, best = ch;
         }
-    best = SIZE_MAX;
-    for (int li = 0; li < kLinkCount; ++li) {
-      const size_t bytes = trialBytes(stencil, rule, correction, li);
-      if (bytes < best) best = bytes, link = li;
+    ch = best;
+    bestBytes = SIZE_MAX;
+    for (ch.link = 0; ch.link < kLinkCount; ++ch.link) {
+      const size_t bytes = trialBytes(ch);
+      if (bytes < bestBytes) bestBytes = bytes, best.link = ch.link;
     }
   }
 
-  encodeTernary(rc, models.stencil, stencil);
-  encodeTernary(rc, models.rule, rule);
-  encodeTernary(rc, models.correction, correction);
-  rc.encode(models.link[0], link >> 1);
-  rc.encode(models.link[1], link & 1);
+  for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
+    if (classCount[cl] != 0) writeChoice(rc, models, cl, choice[cl]);
+  std::vector<int32_t> mixed, mixedResiduals(3 * count);
+  mixedPredictions(contexts, choice, coarse, &mixed);
+  for (size_t i = 0; i < 3 * count; ++i) mixedResiduals[i] = pos[3 * firstNew + i] - mixed[i];
   for (size_t k = 0; k < count; ++k) {
+    const LevelChoice& ch = choice[contexts[k].edgeClass];
     int32_t r[3];
-    residualsOf(stencil, rule, correction, k, r);
-    encodeResidual(rc, models, contexts[k], link, r);
+    residualsOf(ch, mixed, mixedResiduals, k, r);
+    encodeResidual(rc, models, contexts[k], ch.link, r);
   }
 }
 
 bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
                          std::vector<int32_t>* pos) {
-  const int stencil = decodeTernary(rc, models.stencil);
-  const int rule = decodeTernary(rc, models.rule);
-  const int correction = decodeTernary(rc, models.correction);
-  int link = rc.decode(models.link[0]) << 1;
-  link |= rc.decode(models.link[1]);
-
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos->size() / 3);
-  std::vector<int32_t> coarse, residuals(3 * count);
-  coarsePredictions(g, *pos, stencil, &coarse);
   const std::vector<ResidualContext> contexts = residualContexts(g, *pos);
+  LevelChoice choice[GeometryModels::kEdgeClasses];
+  std::vector<int32_t> coarse[kStencilCount];
+  {
+    bool present[GeometryModels::kEdgeClasses] = {};
+    for (const ResidualContext& c : contexts) present[c.edgeClass] = true;
+    for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
+      if (present[cl]) {
+        choice[cl] = readChoice(rc, models, cl);
+        if (coarse[choice[cl].stencil].empty()) coarsePredictions(g, *pos, choice[cl].stencil, &coarse[choice[cl].stencil]);
+      }
+  }
+  std::vector<int32_t> mixed, residuals(3 * count);
+  mixedPredictions(contexts, choice, coarse, &mixed);
   const int64_t maxq = (int64_t{1} << g.bits) - 1;
   pos->resize(pos->size() + 3 * count);
   for (size_t k = 0; k < count; ++k) {
-    int32_t q[3];
-    predict(g, *pos, firstNew, k, rule, correction, coarse, residuals, q);
     const ResidualContext& c = contexts[k];
+    const int link = choice[c.edgeClass].link;
+    int32_t q[3];
+    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, mixed, residuals, q);
     int32_t coded[3];
     for (int role : {1, 2, 0})
       if (!models.residual[role][c.bucket][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
@@ -426,7 +495,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
       if (x < 0 || x > maxq) return false;
       v[c.order[role]] = static_cast<int32_t>(x);
     }
-    for (int ax = 0; ax < 3; ++ax) residuals[3 * k + ax] = v[ax] - coarse[3 * k + ax];
+    for (int ax = 0; ax < 3; ++ax) residuals[3 * k + ax] = v[ax] - mixed[3 * k + ax];
   }
   return true;
 }

@@ -40,10 +40,13 @@ constexpr int kLinkCount = 4;
 
 struct GeometryModels {
   static constexpr int kLengthBuckets = 20;
-  BitModel stencil[2];     // each of these three: nonzero?, then 1 or 2
-  BitModel rule[2];
-  BitModel correction[2];
-  BitModel link[2];  // binary tree over the kLinkCount tangent-plane links
+  static constexpr int kEdgeClasses = 2;  // smooth, sharp (see ResidualContext)
+  // Each level's choice, per edge class: stencil, rule and correction each as nonzero?,
+  // then 1 or 2; the link as two bits.
+  BitModel stencil[kEdgeClasses][2];
+  BitModel rule[kEdgeClasses][2];
+  BitModel correction[kEdgeClasses][2];
+  BitModel link[kEdgeClasses][2];
   static constexpr int kActivityClasses = 3;
   // [role: normal, tangent, tangent][edge length bucket][activity: bit length of the
   // residuals of the vertex coded before, capped]
@@ -67,6 +70,8 @@ struct LevelGeometry {
 // coarse tangent plane, r_a = -(n_b r_b + n_c r_c) / n_a, scaled by the level's link, and the
 // difference is coded with the sign of n_a, so that "outwards" is one sign everywhere.
 struct ResidualContext {
+  uint8_t edgeClass;  // 1 (sharp) for an edge on the boundary or whose two coarse faces
+                      // meet at more than about 37 degrees, else 0; centres are 0
   uint8_t bucket;
   uint8_t order[3];  // normal-most axis, then the two others
   bool flip;
