@@ -310,12 +310,12 @@ void mixedPredictions(const std::vector<ResidualContext>& contexts, const LevelC
 }
 
 // Codes the residual r (by axis) of one vertex: the along-surface values, then the
-// normal-most one, each with the models of its role, length bucket and activity.
+// normal-most one, each with the models of its role and activity.
 void encodeResidual(RangeEncoder& rc, GeometryModels& models, const ResidualContext& c, int link, const int32_t* r) {
   int64_t coded[3];
   codedResidual(c, link, r, coded);
   for (int role : {1, 2, 0})
-    models.residual[role][c.bucket][activity(role, coded[1], coded[2])].encode(rc, static_cast<int32_t>(coded[role]));
+    models.residual[role][activity(role, coded[1], coded[2])].encode(rc, static_cast<int32_t>(coded[role]));
 }
 
 // True if faces of area vectors n1 and n2 meet at more than about 37 degrees (the cosine
@@ -343,12 +343,9 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
     n[1] += u[2] * w[0] - u[0] * w[2];
     n[2] += u[0] * w[1] - u[1] * w[0];
   };
-  auto make = [&](uint32_t a, uint32_t b, const int64_t* n) {
+  auto make = [&](const int64_t* n) {
     ResidualContext rc;
     rc.edgeClass = 0;
-    uint32_t len = 0;
-    for (int ax = 0; ax < 3; ++ax) len = std::max<uint32_t>(len, static_cast<uint32_t>(std::llabs(at(a, ax) - at(b, ax))));
-    rc.bucket = static_cast<uint8_t>(std::min(bitLength(len), GeometryModels::kLengthBuckets - 1));
     int axis = 0;
     for (int ax = 1; ax < 3; ++ax)
       if (std::llabs(n[ax]) > std::llabs(n[axis])) axis = ax;
@@ -368,14 +365,14 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
     const int32_t t = g.coarseTopo.twin[h];
     if (t >= 0) addNormal(b, a, tri[prevHalfEdge(t)], n2);
     const int64_t n[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
-    ResidualContext c = make(a, b, n);
+    ResidualContext c = make(n);
     c.edgeClass = t < 0 || sharpDihedral(n1, n2);
     out.push_back(c);
   }
   for (uint32_t f : g.level.centreFace) {
     int64_t n[3] = {0, 0, 0};
     addNormal(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], n);
-    out.push_back(make(tri[3 * f], tri[3 * f + 1], n));
+    out.push_back(make(n));
   }
   return out;
 }
@@ -486,7 +483,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
     predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, mixed, residuals, q);
     int32_t coded[3];
     for (int role : {1, 2, 0})
-      if (!models.residual[role][c.bucket][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
+      if (!models.residual[role][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
     const int64_t d = c.flip ? -int64_t{coded[0]} : int64_t{coded[0]};
     const int64_t r[3] = {d + linkedPrediction(c, link, coded[1], coded[2]), coded[1], coded[2]};
     int32_t* v = &(*pos)[3 * (firstNew + k)];

@@ -39,7 +39,6 @@ constexpr int kCorrectionCount = 3;
 constexpr int kLinkCount = 4;
 
 struct GeometryModels {
-  static constexpr int kLengthBuckets = 20;
   static constexpr int kEdgeClasses = 2;  // smooth, sharp (see ResidualContext)
   // Each level's choice, per edge class: stencil, rule and correction each as nonzero?,
   // then 1 or 2; the link as two bits.
@@ -47,10 +46,12 @@ struct GeometryModels {
   BitModel rule[kEdgeClasses][2];
   BitModel correction[kEdgeClasses][2];
   BitModel link[kEdgeClasses][2];
-  static constexpr int kActivityClasses = 3;
-  // [role: normal, tangent, tangent][edge length bucket][activity: bit length of the
-  // residuals of the vertex coded before, capped]
-  SIntModel residual[3][kLengthBuckets][kActivityClasses];
+  static constexpr int kActivityClasses = 4;
+  // [role: normal, tangent, tangent][activity: bit length of the residuals of the same
+  // vertex coded before, capped]. (Contexts by edge length, absolute or relative to the
+  // level, and by the residuals of neighbouring vertices were measured and cost more than
+  // they gave: each splits the few thousand samples of a mesh over more models to learn.)
+  SIntModel residual[3][kActivityClasses];
 };
 
 // What both sides know when the geometry of a level is coded.
@@ -62,9 +63,7 @@ struct LevelGeometry {
   int bits;
 };
 
-// How the residual of a new vertex is coded: the bit length of its coarse edge (for a
-// centre, of its face's first edge) selects the models, and each model sees residuals of
-// one role: across the surface (the normal-most axis, where the coarse faces' normal n is
+// How the residual of a new vertex is coded: each model sees residuals of one role: across the surface (the normal-most axis, where the coarse faces' normal n is
 // largest) or along it (the other two). The two along-surface residuals are coded first;
 // the normal-most one is then predicted from them so that the residual vector lies in the
 // coarse tangent plane, r_a = -(n_b r_b + n_c r_c) / n_a, scaled by the level's link, and the
@@ -72,7 +71,6 @@ struct LevelGeometry {
 struct ResidualContext {
   uint8_t edgeClass;  // 1 (sharp) for an edge on the boundary or whose two coarse faces
                       // meet at more than about 37 degrees, else 0; centres are 0
-  uint8_t bucket;
   uint8_t order[3];  // normal-most axis, then the two others
   bool flip;
   int32_t normal[3];  // n scaled below 2^15, by axis
