@@ -426,21 +426,23 @@ void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGe
     for (size_t k = 0, seen = 0; k < count; ++k)
       if (contexts[k].edgeClass == cl && seen++ % stride == 0) members.push_back(k);
     LevelChoice& best = choice[cl];
-    size_t bestBytes = SIZE_MAX;
-    LevelChoice ch;
-    ch.link = 2;
-    for (ch.stencil = 0; ch.stencil < kStencilCount; ++ch.stencil)
-      for (ch.rule = 0; ch.rule < kFineRuleCount; ++ch.rule)
-        for (ch.correction = 0; ch.correction < kCorrectionCount; ++ch.correction) {
-          const size_t bytes = trialBytes(ch);
-          if (bytes < bestBytes) bestBytes = bytes, best = ch;
-        }
-    ch = best;
-    bestBytes = SIZE_MAX;
-    for (ch.link = 0; ch.link < kLinkCount; ++ch.link) {
-      const size_t bytes = trialBytes(ch);
-      if (bytes < bestBytes) bestBytes = bytes, best.link = ch.link;
-    }
+    // One parameter at a time, the others at their best so far (a full search over the 108
+    // combinations finds streams under 0.1 % smaller, at several times the cost).
+    best.link = 2;
+    size_t bestBytes = trialBytes(best);
+    auto tryEach = [&](int LevelChoice::*field, int values) {
+      LevelChoice ch = best;
+      for (int v = 0; v < values; ++v) {
+        if (v == best.*field) continue;
+        ch.*field = v;
+        const size_t bytes = trialBytes(ch);
+        if (bytes < bestBytes) bestBytes = bytes, best = ch;
+      }
+    };
+    tryEach(&LevelChoice::stencil, kStencilCount);
+    tryEach(&LevelChoice::rule, kFineRuleCount);
+    tryEach(&LevelChoice::correction, kCorrectionCount);
+    tryEach(&LevelChoice::link, kLinkCount);
   }
 
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
