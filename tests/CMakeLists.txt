@@ -17,6 +17,10 @@ if(NOT TARGET wavemesh_meshio)
 endif()
 
 add_executable(wavemesh_tests ${WAVEMESH_TEST_SOURCES})
+# The benchmark's surface distance has no dependency: its suite (mesh_distance_test.cpp)
+# builds it from bench/ whether or not the benchmark itself is built.
+target_sources(wavemesh_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/mesh_distance.cpp)
+target_include_directories(wavemesh_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(wavemesh_tests PRIVATE
   GTest::gtest_main wavemesh wavemesh_test_support Threads::Threads)
 if(TARGET wavemesh_meshio)
