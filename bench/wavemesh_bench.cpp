@@ -3,8 +3,11 @@
 // is lossless on the quantization grid. With --generated-1m it also measures how encoding
 // time and memory scale from 50k to 1M vertices on generated meshes.
 //
-//   wavemesh-bench [--bits N] [--runs R] [--json OUT.json] [--markdown OUT.md]
+//   wavemesh-bench [--bits N[,N...]] [--runs R] [--json OUT.json] [--markdown OUT.md]
 //                  [--generated-1m] FILES...
+//
+// With several bit depths every mesh is benchmarked at each, and a summary table of the size
+// ratios Wavemesh / Draco cl10 across bit depths follows the per-bit-depth tables.
 //
 // Tables go to stdout, progress to stderr. Exit status: 0 when every mesh was read, encoded
 // and decoded losslessly; 1 otherwise; 2 on a usage error.
@@ -330,25 +333,49 @@ void fail(MeshRow* row, const std::string& message) {
   progress(row->name + ": " + message);
 }
 
-MeshRow benchMesh(const std::string& path, int bits, int runs) {
-  MeshRow row;
-  row.path = path;
-  row.name = fs::path(path).filename().string();
+// A mesh file as read, once for all the bit depths of a run.
+struct InputMesh {
+  std::string path;
+  std::string name;  // file name
+  bool ok = false;
+  std::string error;    // why it could not be read
+  wavemesh::Mesh mesh;  // as read
+  CompactMesh input;    // its referenced vertices and triangles
+};
+
+InputMesh readInput(const std::string& path) {
+  InputMesh in;
+  in.path = path;
+  in.name = fs::path(path).filename().string();
   progress("reading " + path);
-  wavemesh::Mesh mesh;
   std::string error;
-  if (!meshio::readMesh(path, &mesh, &error)) {
-    fail(&row, "read: " + error);
+  if (!meshio::readMesh(path, &in.mesh, &error)) {
+    in.error = "read: " + error;
+    progress(in.name + ": " + in.error);
+    return in;
+  }
+  in.ok = true;
+  in.input = compact(in.mesh);
+  progress(format("%s: %zu vertices, %zu triangles", in.name.c_str(), in.input.vertexCount(),
+                  in.input.triangleCount()));
+  return in;
+}
+
+MeshRow benchMesh(const InputMesh& in, int bits, int runs) {
+  MeshRow row;
+  row.path = in.path;
+  row.name = in.name;
+  if (!in.ok) {
+    row.error = in.error;
     return row;
   }
   row.read_ok = true;
-  const CompactMesh input = compact(mesh);
+  const wavemesh::Mesh& mesh = in.mesh;
+  const CompactMesh& input = in.input;
   row.vertices = input.vertexCount();
   row.triangles = input.triangleCount();
   const double v = static_cast<double>(row.vertices);
-  progress(format("%s: %llu vertices, %llu triangles", row.name.c_str(),
-                  static_cast<unsigned long long>(row.vertices),
-                  static_cast<unsigned long long>(row.triangles)));
+  progress(format("%s: %d bits", row.name.c_str(), bits));
 
   // Wavemesh.
   wavemesh::EncodeOptions options;
@@ -786,6 +813,70 @@ std::string meshReport(const std::vector<MeshRow>& rows, const Summary& summary,
   return out;
 }
 
+// The results of one bit depth.
+struct BitsRun {
+  int bits = 0;
+  std::vector<MeshRow> rows;  // one per input file, in input order
+  Summary summary;
+};
+
+// Wavemesh / Draco cl10 sizes of one bit depth over the meshes where both could be measured.
+constexpr double kRatioThreshold = 1.20;
+
+struct RatioSummary {
+  size_t meshes = 0;  // meshes with a ratio
+  double geomean = kNaN;
+  double max = kNaN;
+  std::string max_mesh;
+  size_t above = 0;  // meshes whose ratio is above kRatioThreshold
+};
+
+RatioSummary ratioSummary(const std::vector<MeshRow>& rows) {
+  RatioSummary s;
+  std::vector<double> ratios;
+  for (const MeshRow& r : rows) {
+    if (!std::isfinite(r.size_ratio)) continue;
+    ratios.push_back(r.size_ratio);
+    ++s.meshes;
+    if (!(r.size_ratio <= s.max)) {
+      s.max = r.size_ratio;
+      s.max_mesh = r.name;
+    }
+    if (r.size_ratio > kRatioThreshold) ++s.above;
+  }
+  s.geomean = geomean(ratios);
+  return s;
+}
+
+// One row per mesh, one column per bit depth: Wavemesh bytes / Draco cl10 bytes.
+std::string ratioSummaryReport(const std::vector<BitsRun>& runs) {
+  std::vector<std::string> header = {"mesh"};
+  for (const BitsRun& run : runs) header.push_back(format("%d bits", run.bits));
+  std::vector<bool> right(header.size(), true);
+  right[0] = false;
+  std::vector<std::vector<std::string>> cells;
+  const size_t meshes = runs.empty() ? 0 : runs[0].rows.size();
+  for (size_t m = 0; m < meshes; ++m) {
+    std::vector<std::string> row = {runs[0].rows[m].name};
+    for (const BitsRun& run : runs) row.push_back(fixed(run.rows[m].size_ratio, 3));
+    cells.push_back(row);
+  }
+  std::vector<std::string> mean = {"geometric mean"}, max = {"max"},
+                           above = {format("above %.2f", kRatioThreshold)};
+  for (const BitsRun& run : runs) {
+    const RatioSummary s = ratioSummary(run.rows);
+    mean.push_back(fixed(s.geomean, 3));
+    max.push_back(s.meshes ? fixed(s.max, 3) + " (" + s.max_mesh + ")" : "-");
+    above.push_back(format("%zu of %zu", s.above, s.meshes));
+  }
+  cells.push_back(mean);
+  cells.push_back(max);
+  cells.push_back(above);
+  std::string out = "Size ratio Wavemesh / Draco cl10 (below 1: Wavemesh is smaller)\n\n";
+  out += markdownTable(header, cells, right);
+  return out;
+}
+
 double scalingRatio(const std::vector<ScalingRow>& rows) {
   const ScalingRow* small = nullptr;
   const ScalingRow* large = nullptr;
@@ -934,60 +1025,119 @@ void jsonDraco(JsonWriter* j, const char* name, const DracoFigures& f) {
   j->endObject();
 }
 
-std::string jsonReport(const std::vector<MeshRow>& rows, const Summary& summary,
-                       const std::vector<ScalingRow>& scaling, bool with_scaling, int bits,
-                       int runs) {
+void jsonMeshes(JsonWriter* j, const std::vector<MeshRow>& rows) {
+  j->key("meshes");
+  j->beginArray();
+  for (const MeshRow& r : rows) {
+    j->beginObject();
+    j->field("mesh", r.name);
+    j->field("path", r.path);
+    if (r.error.empty()) {
+      j->key("error");
+      j->null();
+    } else {
+      j->field("error", r.error);
+    }
+    if (r.read_ok) {
+      j->field("vertices", r.vertices);
+      j->field("triangles", r.triangles);
+      j->key("wavemesh");
+      j->beginObject();
+      j->field("ok", r.wm_ok);
+      j->field("levels", r.levels);
+      j->field("base_vertices", r.base_vertices);
+      j->field("bytes", r.wm_bytes);
+      j->field("bpv", r.wm_bpv);
+      j->field("connectivity_bpv", r.conn_bpv);
+      j->field("geometry_bpv", r.geom_bpv);
+      j->field("encode_ms", r.wm_encode_ms);
+      j->field("decode_ms", r.wm_decode_ms);
+      j->field("lossless", r.lossless);
+      j->endObject();
+      jsonDraco(j, "draco_cl7", r.cl7);
+      jsonDraco(j, "draco_cl10", r.cl10);
+      j->key("ratios_vs_cl10");
+      j->beginObject();
+      j->field("size", r.size_ratio);
+      j->field("encode_time", r.encode_ratio);
+      j->field("decode_time", r.decode_ratio);
+      j->endObject();
+    }
+    j->endObject();
+  }
+  j->endArray();
+}
+
+void jsonSummary(JsonWriter* j, const Summary& summary) {
+  j->key("summary");
+  j->beginObject();
+  j->field("meshes", static_cast<uint64_t>(summary.meshes));
+  j->field("geomean_size_ratio", summary.size_ratio);
+  j->field("geomean_encode_time_ratio", summary.encode_ratio);
+  j->field("geomean_decode_time_ratio", summary.decode_ratio);
+  j->endObject();
+}
+
+// Top level: "position_bits", "meshes" and "summary" are those of the first bit depth of the
+// run (the whole document when a single one was asked for, as before --bits took a list);
+// "by_bits" holds every bit depth, and "size_ratios" the summary table across them.
+std::string jsonReport(const std::vector<BitsRun>& runs, const std::vector<ScalingRow>& scaling,
+                       bool with_scaling, int runs_per_codec) {
   JsonWriter j;
   j.beginObject();
   j.field("tool", "wavemesh-bench");
-  j.field("position_bits", bits);
-  j.field("runs", runs);
-  j.key("meshes");
+  j.field("position_bits", runs[0].bits);
+  j.field("runs", runs_per_codec);
+  jsonMeshes(&j, runs[0].rows);
+  jsonSummary(&j, runs[0].summary);
+  j.key("position_bits_list");
   j.beginArray();
-  for (const MeshRow& r : rows) {
+  for (const BitsRun& run : runs) j.value(run.bits);
+  j.endArray();
+  j.key("by_bits");
+  j.beginArray();
+  for (const BitsRun& run : runs) {
     j.beginObject();
-    j.field("mesh", r.name);
-    j.field("path", r.path);
-    if (r.error.empty()) {
-      j.key("error");
-      j.null();
-    } else {
-      j.field("error", r.error);
-    }
-    if (r.read_ok) {
-      j.field("vertices", r.vertices);
-      j.field("triangles", r.triangles);
-      j.key("wavemesh");
-      j.beginObject();
-      j.field("ok", r.wm_ok);
-      j.field("levels", r.levels);
-      j.field("base_vertices", r.base_vertices);
-      j.field("bytes", r.wm_bytes);
-      j.field("bpv", r.wm_bpv);
-      j.field("connectivity_bpv", r.conn_bpv);
-      j.field("geometry_bpv", r.geom_bpv);
-      j.field("encode_ms", r.wm_encode_ms);
-      j.field("decode_ms", r.wm_decode_ms);
-      j.field("lossless", r.lossless);
-      j.endObject();
-      jsonDraco(&j, "draco_cl7", r.cl7);
-      jsonDraco(&j, "draco_cl10", r.cl10);
-      j.key("ratios_vs_cl10");
-      j.beginObject();
-      j.field("size", r.size_ratio);
-      j.field("encode_time", r.encode_ratio);
-      j.field("decode_time", r.decode_ratio);
-      j.endObject();
-    }
+    j.field("position_bits", run.bits);
+    jsonMeshes(&j, run.rows);
+    jsonSummary(&j, run.summary);
     j.endObject();
   }
   j.endArray();
-  j.key("summary");
+  j.key("size_ratios");
   j.beginObject();
-  j.field("meshes", static_cast<uint64_t>(summary.meshes));
-  j.field("geomean_size_ratio", summary.size_ratio);
-  j.field("geomean_encode_time_ratio", summary.encode_ratio);
-  j.field("geomean_decode_time_ratio", summary.decode_ratio);
+  j.field("threshold", kRatioThreshold);
+  j.key("meshes");
+  j.beginArray();
+  for (size_t m = 0; m < runs[0].rows.size(); ++m) {
+    j.beginObject();
+    j.field("mesh", runs[0].rows[m].name);
+    j.key("wm_over_cl10");
+    j.beginArray();
+    for (const BitsRun& run : runs) j.value(run.rows[m].size_ratio);
+    j.endArray();
+    j.endObject();
+  }
+  j.endArray();
+  j.key("by_bits");
+  j.beginArray();
+  for (const BitsRun& run : runs) {
+    const RatioSummary r = ratioSummary(run.rows);
+    j.beginObject();
+    j.field("position_bits", run.bits);
+    j.field("meshes", static_cast<uint64_t>(r.meshes));
+    j.field("geomean", r.geomean);
+    j.field("max", r.max);
+    if (r.meshes) {
+      j.field("max_mesh", r.max_mesh);
+    } else {
+      j.key("max_mesh");
+      j.null();
+    }
+    j.field("above_threshold", static_cast<uint64_t>(r.above));
+    j.endObject();
+  }
+  j.endArray();
   j.endObject();
   if (with_scaling) {
     j.key("scaling");
@@ -1043,7 +1193,7 @@ bool writeFile(const std::string& path, const std::string& text) {
 // Command line
 
 struct Options {
-  int bits = 12;
+  std::vector<int> bits = {12};  // in the order given, no repeats
   int runs = 5;
   std::string json;
   std::string markdown;
@@ -1053,10 +1203,11 @@ struct Options {
 
 void usage(FILE* to) {
   std::fprintf(to,
-               "usage: wavemesh-bench [--bits N] [--runs R] [--json OUT.json] [--markdown OUT.md]\n"
+               "usage: wavemesh-bench [--bits N[,N...]] [--runs R] [--json OUT.json] [--markdown OUT.md]\n"
                "                      [--generated-1m] FILES...\n"
                "  FILES         .obj .off .ply .stl meshes; a directory stands for its mesh files\n"
-               "  --bits N      quantization bits per coordinate, 8..24 (default 12)\n"
+               "  --bits N,...  quantization bits per coordinate, 8..24, or a comma-separated list\n"
+               "                of them, each benchmarked in turn (default 12)\n"
                "  --runs R      encodes and decodes per codec and mesh; medians reported (default 5)\n"
                "  --json F      also write the results as JSON to F\n"
                "  --markdown F  also write the tables to F\n"
@@ -1069,6 +1220,24 @@ bool parseInt(const char* s, int lo, int hi, int* out) {
   const long v = std::strtol(s, &end, 10);
   if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) return false;
   *out = static_cast<int>(v);
+  return true;
+}
+
+// "12" or "10,12,14": integers in lo..hi, no repeats.
+bool parseIntList(const std::string& s, int lo, int hi, std::vector<int>* out) {
+  std::vector<int> values;
+  size_t begin = 0;
+  while (true) {
+    const size_t comma = s.find(',', begin);
+    const std::string item = s.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    int v = 0;
+    if (!parseInt(item.c_str(), lo, hi, &v)) return false;
+    if (std::find(values.begin(), values.end(), v) != values.end()) return false;
+    values.push_back(v);
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  *out = std::move(values);
   return true;
 }
 
@@ -1130,8 +1299,10 @@ int main(int argc, char** argv) {
     } else if (arg == "--") {
       options_done = true;
     } else if (arg == "--bits") {
-      if (!parseInt(needValue("--bits"), 8, 24, &opt.bits)) {
-        std::fprintf(stderr, "wavemesh-bench: --bits must be an integer in 8..24\n");
+      if (!parseIntList(needValue("--bits"), 8, 24, &opt.bits)) {
+        std::fprintf(stderr,
+                     "wavemesh-bench: --bits must be an integer in 8..24 or a comma-separated "
+                     "list of them without repeats\n");
         return 2;
       }
     } else if (arg == "--runs") {
@@ -1162,15 +1333,24 @@ int main(int argc, char** argv) {
   bool all_ok = true;
   const std::vector<std::string> files = expandInputs(opt.inputs);
   if (!opt.inputs.empty() && files.empty()) all_ok = false;
-  std::vector<MeshRow> rows;
+  std::vector<BitsRun> runs(opt.bits.size());
+  for (size_t b = 0; b < runs.size(); ++b) runs[b].bits = opt.bits[b];
   for (size_t i = 0; i < files.size(); ++i) {
     progress(format("[%zu/%zu] %s", i + 1, files.size(), files[i].c_str()));
-    rows.push_back(benchMesh(files[i], opt.bits, opt.runs));
-    if (!rows.back().error.empty()) all_ok = false;
+    const InputMesh input = readInput(files[i]);
+    for (BitsRun& run : runs) {
+      run.rows.push_back(benchMesh(input, run.bits, opt.runs));
+      if (!run.rows.back().error.empty()) all_ok = false;
+    }
   }
-  const Summary summary = summarize(rows);
   std::string report;
-  if (!files.empty()) report = meshReport(rows, summary, opt.bits, opt.runs);
+  if (!files.empty()) {
+    for (BitsRun& run : runs) {
+      run.summary = summarize(run.rows);
+      report += (report.empty() ? "" : "\n") + meshReport(run.rows, run.summary, run.bits, opt.runs);
+    }
+    report += "\n" + ratioSummaryReport(runs);
+  }
   if (!report.empty()) {
     std::fputs(report.c_str(), stdout);
     std::fflush(stdout);
@@ -1189,14 +1369,14 @@ int main(int argc, char** argv) {
         row.error = "cannot find the bench executable (/proc/self/exe)";
         scaling.push_back(row);
       } else {
-        scaling.push_back(scalingCase(c.first, c.second, 20030914, opt.bits, exe));
+        scaling.push_back(scalingCase(c.first, c.second, 20030914, opt.bits[0], exe));
       }
       if (!scaling.back().error.empty()) {
         progress(scaling.back().name + ": " + scaling.back().error);
         all_ok = false;
       }
     }
-    const std::string table = scalingReport(scaling, opt.bits);
+    const std::string table = scalingReport(scaling, opt.bits[0]);
     std::fputs((report.empty() ? "" : "\n"), stdout);
     std::fputs(table.c_str(), stdout);
     report += (report.empty() ? "" : "\n") + table;
@@ -1204,7 +1384,7 @@ int main(int argc, char** argv) {
 
   if (!opt.markdown.empty() && !writeFile(opt.markdown, report)) all_ok = false;
   if (!opt.json.empty() &&
-      !writeFile(opt.json, jsonReport(rows, summary, scaling, opt.generated, opt.bits, opt.runs))) {
+      !writeFile(opt.json, jsonReport(runs, scaling, opt.generated, opt.runs))) {
     all_ok = false;
   }
   return all_ok ? 0 : 1;
