@@ -32,28 +32,44 @@ double closestPointOnSegment(const Point3& p, const Point3& a, const Point3& b, 
   return dot(e, e);
 }
 
-}  // namespace
+// A triangle with what every query of it needs computed once.
+struct PreparedTriangle {
+  Point3 a, b, c;
+  Point3 ab, ac, n;  // edges from a, and their cross product
+  double inv_nn = 0;  // 1 / |n|^2; 0 for a degenerate triangle, measured as its segments
+};
 
-double closestPointOnTriangle(const Point3& p, const Point3& a, const Point3& b, const Point3& c,
-                              Point3* closest) {
-  Point3 best_point;
-  const Point3 ab = b - a;
-  const Point3 ac = c - a;
-  const Point3 n = cross(ab, ac);
-  const double nn = dot(n, n);
-  const double longest = std::max({dot(ab, ab), dot(ac, ac), dot(c - b, c - b)});
+PreparedTriangle prepare(const Point3& a, const Point3& b, const Point3& c) {
+  PreparedTriangle t;
+  t.a = a;
+  t.b = b;
+  t.c = c;
+  t.ab = b - a;
+  t.ac = c - a;
+  t.n = cross(t.ab, t.ac);
+  const double nn = dot(t.n, t.n);
+  const double longest = std::max({dot(t.ab, t.ab), dot(t.ac, t.ac), dot(c - b, c - b)});
   // |n|^2 = |ab|^2 |ac|^2 sin^2(angle at a): below about 1e-24 of longest^2 the triangle is
   // taken as its segments (collinear corners, or a sliver whose plane is numerically unsure).
+  t.inv_nn = nn > 1e-24 * longest * longest ? 1.0 / nn : 0.0;
+  return t;
+}
+
+// The closest point of t to p and the squared distance to it; when `bound` shows that the
+// triangle cannot be nearer than `bound`, returns a value >= bound without *closest.
+double nearestOnTriangle(const PreparedTriangle& t, const Point3& p, double bound, Point3* closest) {
   bool use_edges[3] = {true, true, true};  // ab, bc, ca
-  if (nn > 1e-24 * longest * longest) {
-    const Point3 ap = p - a;
-    const double lb = dot(cross(ap, ac), n) / nn;
-    const double lc = dot(cross(ab, ap), n) / nn;
+  if (t.inv_nn > 0) {
+    const Point3 ap = p - t.a;
+    const double h = dot(ap, t.n);
+    const double plane2 = h * h * t.inv_nn;  // squared distance to the triangle's plane
+    if (plane2 >= bound) return plane2;
+    const double lb = dot(cross(ap, t.ac), t.n) * t.inv_nn;
+    const double lc = dot(cross(t.ab, ap), t.n) * t.inv_nn;
     const double la = 1.0 - lb - lc;
     if (la >= 0 && lb >= 0 && lc >= 0) {
-      best_point = a + lb * ab + lc * ac;
-      if (closest) *closest = best_point;
-      const Point3 e = p - best_point;
+      *closest = t.a + lb * t.ab + lc * t.ac;
+      const Point3 e = p - *closest;
       return dot(e, e);
     }
     // Outside the triangle in its plane: the closest point is on an edge whose line separates
@@ -62,7 +78,7 @@ double closestPointOnTriangle(const Point3& p, const Point3& a, const Point3& b,
     use_edges[1] = la < 0;
     use_edges[2] = lb < 0;
   }
-  const Point3* ends[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
+  const Point3* ends[3][2] = {{&t.a, &t.b}, {&t.b, &t.c}, {&t.c, &t.a}};
   double best = kInfinity;
   for (int e = 0; e < 3; ++e) {
     if (!use_edges[e]) continue;
@@ -70,33 +86,49 @@ double closestPointOnTriangle(const Point3& p, const Point3& a, const Point3& b,
     const double d = closestPointOnSegment(p, *ends[e][0], *ends[e][1], &q);
     if (d < best) {
       best = d;
-      best_point = q;
+      *closest = q;
     }
   }
-  if (closest) *closest = best_point;
   return best;
 }
 
-// A uniform grid of cubic cells over the bounding box of the triangles; each cell lists the
-// triangles that may meet it.
-struct Surface::Grid {
-  Point3 origin;
-  double cell = 1;
-  int n[3] = {1, 1, 1};
-  std::vector<uint32_t> start;  // cells + 1 offsets into items
-  std::vector<uint32_t> items;  // triangle indices
-  mutable std::vector<uint32_t> stamp;  // last query that measured each triangle
-  mutable uint32_t query = 0;
+}  // namespace
 
-  size_t cellIndex(int i, int j, int k) const {
-    return (static_cast<size_t>(k) * n[1] + j) * n[0] + i;
-  }
-  int cellOf(double x, int axis) const {
-    const double f = std::floor((x - coord(origin, axis)) / cell);
-    if (!(f >= 0)) return 0;  // also NaN
-    return f >= n[axis] ? n[axis] - 1 : static_cast<int>(f);
-  }
+double closestPointOnTriangle(const Point3& p, const Point3& a, const Point3& b, const Point3& c,
+                              Point3* closest) {
+  Point3 q;
+  const double d2 = nearestOnTriangle(prepare(a, b, c), p, kInfinity, &q);
+  if (closest) *closest = q;
+  return d2;
+}
+
+// A bounding-volume hierarchy over the triangles: boxes split at the median of the triangle
+// centroids along their longest axis, down to leaves of a few triangles. The triangles are
+// stored in leaf order, so that a leaf is a range of them.
+struct Surface::Tree {
+  struct Node {
+    Point3 lo, hi;
+    uint32_t first = 0;  // leaf: first triangle; inner node: index of the first of two children
+    uint32_t count = 0;  // leaf: triangles (> 0); inner node: 0
+  };
+  std::vector<Node> nodes;  // nodes[0] is the root
+  std::vector<PreparedTriangle> triangles;  // in leaf order
 };
+
+namespace {
+
+constexpr uint32_t kLeafSize = 4;
+
+double boxDistanceSquared(const Point3& p, const Point3& lo, const Point3& hi) {
+  double d2 = 0;
+  const double gaps[3] = {std::max({lo.x - p.x, 0.0, p.x - hi.x}),
+                          std::max({lo.y - p.y, 0.0, p.y - hi.y}),
+                          std::max({lo.z - p.z, 0.0, p.z - hi.z})};
+  for (double g : gaps) d2 += g * g;
+  return d2;
+}
+
+}  // namespace
 
 Surface::~Surface() = default;
 
@@ -112,6 +144,7 @@ Surface::Surface(const std::vector<float>& positions, const std::vector<uint32_t
   };
 
   // Usable triangles and the vertices they reference, in first-use order.
+  std::vector<Point3> corners;  // 3 per triangle
   std::vector<char> referenced(vertex_count, 0);
   std::vector<uint32_t> vertex_order;
   for (size_t t = 0; t + 2 < indices.size(); t += 3) {
@@ -119,7 +152,7 @@ Surface::Surface(const std::vector<float>& positions, const std::vector<uint32_t
     if (f[0] >= vertex_count || f[1] >= vertex_count || f[2] >= vertex_count) continue;
     const Point3 p[3] = {vertex(f[0]), vertex(f[1]), vertex(f[2])};
     if (!finite(p[0]) || !finite(p[1]) || !finite(p[2])) continue;
-    corners_.insert(corners_.end(), p, p + 3);
+    corners.insert(corners.end(), p, p + 3);
     for (int k = 0; k < 3; ++k) {
       if (!referenced[f[k]]) {
         referenced[f[k]] = 1;
@@ -127,11 +160,12 @@ Surface::Surface(const std::vector<float>& positions, const std::vector<uint32_t
       }
     }
   }
-  const size_t triangles = corners_.size() / 3;
+  const size_t triangles = corners.size() / 3;
+  triangle_count_ = triangles;
 
   // Bounding box and areas.
   Point3 lo{kInfinity, kInfinity, kInfinity}, hi{-kInfinity, -kInfinity, -kInfinity};
-  for (const Point3& p : corners_) {
+  for (const Point3& p : corners) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
@@ -141,7 +175,7 @@ Surface::Surface(const std::vector<float>& positions, const std::vector<uint32_t
   }
   std::vector<double> areas(triangles);
   for (size_t t = 0; t < triangles; ++t) {
-    const Point3* c = &corners_[3 * t];
+    const Point3* c = &corners[3 * t];
     const Point3 n = cross(c[1] - c[0], c[2] - c[0]);
     areas[t] = 0.5 * std::sqrt(dot(n, n));
     area_ += areas[t];
@@ -157,9 +191,9 @@ Surface::Surface(const std::vector<float>& positions, const std::vector<uint32_t
     if (!(areas[t] > 0)) continue;
     const double wanted = std::sqrt(areas[t] * density);
     const long k = std::max(1L, std::min(4096L, std::lround(wanted)));
-    const Point3& a = corners_[3 * t];
-    const Point3 ab = corners_[3 * t + 1] - a;
-    const Point3 ac = corners_[3 * t + 2] - a;
+    const Point3& a = corners[3 * t];
+    const Point3 ab = corners[3 * t + 1] - a;
+    const Point3 ac = corners[3 * t + 2] - a;
     const double inv = 1.0 / static_cast<double>(k);
     const double weight = areas[t] * inv * inv;
     for (long i = 0; i < k; ++i) {
@@ -180,131 +214,118 @@ Surface::Surface(const std::vector<float>& positions, const std::vector<uint32_t
     }
   }
 
-  // The grid: about two cells per triangle, cubic cells, at least one cell per axis.
-  grid_ = std::make_unique<Grid>();
-  Grid& g = *grid_;
-  g.stamp.assign(triangles, 0);
-  if (triangles == 0) {
-    g.start.assign(2, 0);
-    return;
-  }
-  g.origin = lo;
-  const double extent[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
-  const double largest = std::max({extent[0], extent[1], extent[2]});
-  const double wanted_cells = std::min(2.0 * static_cast<double>(triangles), double{1 << 22});
-  auto cellsFor = [&](double h, int* n) {
-    double product = 1;
-    for (int axis = 0; axis < 3; ++axis) {
-      const double c = std::ceil(extent[axis] / h);
-      n[axis] = c < 1 ? 1 : c > 4096 ? 4096 : static_cast<int>(c);
-      product *= n[axis];
-    }
-    return product;
-  };
-  if (largest > 0) {
-    // The largest cell size that gives at least wanted_cells cells, by bisection on log h.
-    double h_lo = largest / 4096, h_hi = largest;
-    for (int it = 0; it < 60; ++it) {
-      const double h = std::sqrt(h_lo * h_hi);
-      int n[3];
-      (cellsFor(h, n) >= wanted_cells ? h_lo : h_hi) = h;
-    }
-    g.cell = h_lo;
-    cellsFor(g.cell, g.n);
-  } else {
-    g.cell = 1;  // every corner at one point: one cell
-  }
-  const size_t cells = static_cast<size_t>(g.n[0]) * g.n[1] * g.n[2];
-
-  // (cell, triangle) pairs: every cell of the triangle's box, and when the box spans more than
-  // a few cells, only those whose centre is within half a cell diagonal of the triangle.
-  std::vector<std::pair<uint32_t, uint32_t>> pairs;
-  pairs.reserve(triangles * 4);
-  const double reach2 = 0.75 * g.cell * g.cell * (1 + 1e-9);
+  // The tree, built without recursion from a stack of (node, range) tasks.
+  tree_ = std::make_unique<Tree>();
+  if (triangles == 0) return;
+  std::vector<Point3> centroids(triangles);
+  std::vector<uint32_t> order(triangles);
   for (size_t t = 0; t < triangles; ++t) {
-    const Point3* c = &corners_[3 * t];
-    int from[3], to[3];
-    for (int axis = 0; axis < 3; ++axis) {
-      const double a = coord(c[0], axis), b = coord(c[1], axis), d = coord(c[2], axis);
-      from[axis] = g.cellOf(std::min({a, b, d}), axis);
-      to[axis] = g.cellOf(std::max({a, b, d}), axis);
-    }
-    const long span =
-        static_cast<long>(to[0] - from[0] + 1) * (to[1] - from[1] + 1) * (to[2] - from[2] + 1);
-    for (int k = from[2]; k <= to[2]; ++k) {
-      for (int j = from[1]; j <= to[1]; ++j) {
-        for (int i = from[0]; i <= to[0]; ++i) {
-          if (span > 8) {
-            const Point3 centre = g.origin + Point3{(i + 0.5) * g.cell, (j + 0.5) * g.cell,
-                                                    (k + 0.5) * g.cell};
-            if (closestPointOnTriangle(centre, c[0], c[1], c[2]) > reach2) continue;
-          }
-          pairs.emplace_back(static_cast<uint32_t>(g.cellIndex(i, j, k)), static_cast<uint32_t>(t));
-        }
-      }
-    }
+    const Point3* c = &corners[3 * t];
+    centroids[t] = (1.0 / 3.0) * (c[0] + c[1] + c[2]);
+    order[t] = static_cast<uint32_t>(t);
   }
-  g.start.assign(cells + 1, 0);
-  for (const auto& pr : pairs) ++g.start[pr.first + 1];
-  for (size_t i = 0; i < cells; ++i) g.start[i + 1] += g.start[i];
-  g.items.resize(pairs.size());
-  std::vector<uint32_t> fill(g.start.begin(), g.start.end() - 1);
-  for (const auto& pr : pairs) g.items[fill[pr.first]++] = pr.second;
+  std::vector<Tree::Node>& nodes = tree_->nodes;
+  nodes.reserve(2 * (triangles / kLeafSize + 1));
+  nodes.emplace_back();
+  struct Task {
+    uint32_t node, begin, end;
+  };
+  std::vector<Task> tasks = {{0, 0, static_cast<uint32_t>(triangles)}};
+  while (!tasks.empty()) {
+    const Task task = tasks.back();
+    tasks.pop_back();
+    Point3 lo{kInfinity, kInfinity, kInfinity}, hi{-kInfinity, -kInfinity, -kInfinity};
+    Point3 clo = lo, chi = hi;  // bounds of the centroids
+    for (uint32_t i = task.begin; i < task.end; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const Point3& p = corners[3 * size_t{order[i]} + k];
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      }
+      const Point3& c = centroids[order[i]];
+      clo = {std::min(clo.x, c.x), std::min(clo.y, c.y), std::min(clo.z, c.z)};
+      chi = {std::max(chi.x, c.x), std::max(chi.y, c.y), std::max(chi.z, c.z)};
+    }
+    nodes[task.node].lo = lo;
+    nodes[task.node].hi = hi;
+    const Point3 extent = chi - clo;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    if (task.end - task.begin <= kLeafSize || !(coord(extent, axis) > 0)) {
+      // A leaf (also when every centroid is the same point: nothing to split on).
+      nodes[task.node].first = task.begin;
+      nodes[task.node].count = task.end - task.begin;
+      continue;
+    }
+    const uint32_t mid = task.begin + (task.end - task.begin) / 2;
+    std::nth_element(order.begin() + task.begin, order.begin() + mid, order.begin() + task.end,
+                     [&](uint32_t x, uint32_t y) {
+                       const double cx = coord(centroids[x], axis), cy = coord(centroids[y], axis);
+                       return cx < cy || (cx == cy && x < y);
+                     });
+    const uint32_t child = static_cast<uint32_t>(nodes.size());
+    nodes[task.node].first = child;
+    nodes[task.node].count = 0;
+    nodes.emplace_back();
+    nodes.emplace_back();
+    tasks.push_back({child, task.begin, mid});
+    tasks.push_back({child + 1, mid, task.end});
+  }
+  // Triangles in leaf order.
+  tree_->triangles.reserve(triangles);
+  for (uint32_t t : order) {
+    const Point3* c = &corners[3 * size_t{t}];
+    tree_->triangles.push_back(prepare(c[0], c[1], c[2]));
+  }
 }
 
-double Surface::squaredDistance(const Point3& p) const {
-  const Grid& g = *grid_;
-  const size_t triangles = corners_.size() / 3;
-  if (triangles == 0) return kInfinity;
-  if (++g.query == 0) {  // wrapped: forget every stamp
-    std::fill(g.stamp.begin(), g.stamp.end(), 0);
-    g.query = 1;
-  }
-  const int ci[3] = {g.cellOf(p.x, 0), g.cellOf(p.y, 1), g.cellOf(p.z, 2)};
-  int max_ring = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    max_ring = std::max({max_ring, ci[axis], g.n[axis] - 1 - ci[axis]});
-  }
+double Surface::squaredDistance(const Point3& p) const { return closestPoint(p, nullptr, nullptr); }
+
+double Surface::closestPoint(const Point3& p, Point3* closest, const Point3* hint) const {
+  const std::vector<Tree::Node>& nodes = tree_->nodes;
   double best = kInfinity;
-  auto visit = [&](int i, int j, int k) {
-    // Skip the cell when its box is already farther than the best triangle.
-    double gap2 = 0;
-    const int idx[3] = {i, j, k};
-    for (int axis = 0; axis < 3; ++axis) {
-      const double lo = coord(g.origin, axis) + idx[axis] * g.cell;
-      const double x = coord(p, axis);
-      const double gap = x < lo ? lo - x : x > lo + g.cell ? x - lo - g.cell : 0.0;
-      gap2 += gap * gap;
-    }
-    if (gap2 >= best) return;
-    const size_t cell = g.cellIndex(i, j, k);
-    for (uint32_t s = g.start[cell]; s < g.start[cell + 1]; ++s) {
-      const uint32_t t = g.items[s];
-      if (g.stamp[t] == g.query) continue;
-      g.stamp[t] = g.query;
-      const Point3* c = &corners_[3 * size_t{t}];
-      best = std::min(best, closestPointOnTriangle(p, c[0], c[1], c[2]));
-    }
+  Point3 best_point;
+  if (nodes.empty()) return best;
+  if (hint) {
+    const Point3 e = p - *hint;
+    best = dot(e, e);
+    best_point = *hint;
+  }
+  // Depth first, the nearer child first, skipping boxes no nearer than the best so far.
+  struct Entry {
+    uint32_t node;
+    double d2;
   };
-  for (int r = 0; r <= max_ring; ++r) {
-    const int k0 = std::max(0, ci[2] - r), k1 = std::min(g.n[2] - 1, ci[2] + r);
-    const int j0 = std::max(0, ci[1] - r), j1 = std::min(g.n[1] - 1, ci[1] + r);
-    const int i0 = std::max(0, ci[0] - r), i1 = std::min(g.n[0] - 1, ci[0] + r);
-    for (int k = k0; k <= k1; ++k) {
-      const bool k_face = std::abs(k - ci[2]) == r;
-      for (int j = j0; j <= j1; ++j) {
-        if (k_face || std::abs(j - ci[1]) == r) {
-          for (int i = i0; i <= i1; ++i) visit(i, j, k);
-        } else {
-          if (ci[0] - r >= 0) visit(ci[0] - r, j, k);
-          if (r > 0 && ci[0] + r < g.n[0]) visit(ci[0] + r, j, k);
+  Entry stack[128];
+  int size = 0;
+  stack[size++] = {0, boxDistanceSquared(p, nodes[0].lo, nodes[0].hi)};
+  while (size > 0) {
+    const Entry e = stack[--size];
+    if (e.d2 >= best) continue;
+    const Tree::Node& n = nodes[e.node];
+    if (n.count > 0) {
+      for (uint32_t t = n.first; t < n.first + n.count; ++t) {
+        Point3 q;
+        const double d2 = nearestOnTriangle(tree_->triangles[t], p, best, &q);
+        if (d2 < best) {
+          best = d2;
+          best_point = q;
         }
       }
+      continue;
     }
-    // Every cell not visited yet is at least r whole cells away from p.
-    const double reach = static_cast<double>(r) * g.cell;
-    if (best <= reach * reach) break;
+    const uint32_t a = n.first, b = n.first + 1;
+    const double da = boxDistanceSquared(p, nodes[a].lo, nodes[a].hi);
+    const double db = boxDistanceSquared(p, nodes[b].lo, nodes[b].hi);
+    // Push the farther first so that the nearer is taken next.
+    if (da <= db) {
+      if (db < best) stack[size++] = {b, db};
+      if (da < best) stack[size++] = {a, da};
+    } else {
+      if (da < best) stack[size++] = {a, da};
+      if (db < best) stack[size++] = {b, db};
+    }
   }
+  if (closest) *closest = best_point;
   return best;
 }
 
@@ -314,8 +335,17 @@ OneSidedDistance oneSidedDistance(const Surface& from, const Surface& to) {
   const std::vector<double>& weights = from.sampleWeights();
   out.samples = points.size();
   double sum_w = 0, sum_d = 0, sum_d2 = 0;
+  // Consecutive samples are near one another: the closest point of one bounds the search of
+  // the next (an upper bound only, the answer is still the exact closest point).
+  Point3 last;
+  bool have_last = false;
   for (size_t i = 0; i < points.size(); ++i) {
-    const double d2 = to.squaredDistance(points[i]);
+    Point3 q;
+    const double d2 = to.closestPoint(points[i], &q, have_last ? &last : nullptr);
+    if (std::isfinite(d2)) {
+      last = q;
+      have_last = true;
+    }
     const double d = std::sqrt(d2);
     out.max = std::max(out.max, d);
     const double w = weights[i];

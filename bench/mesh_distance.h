@@ -9,8 +9,9 @@
 // that the triangle samples number about max(samples_per_vertex * V, min_samples). Triangles
 // of zero area get no samples of their own and are measured against as segments.
 //
-// Closest points come from a uniform grid over the triangles of the target surface, searched
-// in rings of cells around the query until no unvisited cell can hold anything closer.
+// Closest points come from a bounding-volume hierarchy over the triangles of the target
+// surface (median splits, leaves of four triangles), searched depth first, nearer box first,
+// skipping every box farther than the closest triangle found so far.
 //
 // No dependency beyond the C++ standard library.
 #pragma once
@@ -46,7 +47,7 @@ class Surface {
   Surface(const Surface&) = delete;
   Surface& operator=(const Surface&) = delete;
 
-  size_t triangleCount() const { return corners_.size() / 3; }
+  size_t triangleCount() const { return triangle_count_; }
   double area() const { return area_; }
   // Diagonal of the bounding box of the referenced vertices (0 for an empty surface).
   double boundingBoxDiagonal() const { return diagonal_; }
@@ -58,18 +59,22 @@ class Surface {
   const std::vector<double>& sampleWeights() const { return sample_weights_; }
 
   // Squared distance from p to the closest point of the surface; infinity when the surface has
-  // no triangle. Not safe to call from several threads at once on the same Surface.
+  // no triangle.
   double squaredDistance(const Point3& p) const;
+  // The same, and the closest point itself. `hint`, when given, is a point of this surface (the
+  // closest point of a nearby query, say): it is returned when no point is nearer, and only
+  // speeds up the search otherwise.
+  double closestPoint(const Point3& p, Point3* closest, const Point3* hint = nullptr) const;
 
  private:
-  struct Grid;
+  struct Tree;
 
-  std::vector<Point3> corners_;  // 3 per usable triangle
+  size_t triangle_count_ = 0;
   std::vector<Point3> sample_points_;
   std::vector<double> sample_weights_;
   double area_ = 0;
   double diagonal_ = 0;
-  std::unique_ptr<Grid> grid_;
+  std::unique_ptr<Tree> tree_;
 };
 
 // Distance from the samples of `from` to the surface `to`.

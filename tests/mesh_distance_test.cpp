@@ -170,8 +170,8 @@ TEST(MeshDistance, SubsetIsAtZeroOneWayOnly) {
   EXPECT_GT(m.rms, 0);
 }
 
-TEST(MeshDistance, BruteForceAgreesWithGrid) {
-  // The grid search must find the same closest points as trying every triangle.
+TEST(MeshDistance, BruteForceAgreesWithTree) {
+  // The tree search must find the same closest points as trying every triangle.
   const TestMesh m = uvSphere(9, 13);
   const Surface s(m.positions, m.indices);
   uint64_t state = 12345;
