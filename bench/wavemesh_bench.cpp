@@ -4,10 +4,14 @@
 // time and memory scale from 50k to 1M vertices on generated meshes.
 //
 //   wavemesh-bench [--bits N[,N...]] [--runs R] [--json OUT.json] [--markdown OUT.md]
-//                  [--generated-1m] FILES...
+//                  [--rate-distortion DIR] [--generated-1m] FILES...
 //
 // With several bit depths every mesh is benchmarked at each, and a summary table of the size
-// ratios Wavemesh / Draco cl10 across bit depths follows the per-bit-depth tables.
+// ratios Wavemesh / Draco cl10 across bit depths follows the per-bit-depth tables. With
+// --rate-distortion, every level of the stream (default and midpoint-only prediction) and
+// Draco cl10's decoded mesh are measured against the original (symmetric RMS and Hausdorff
+// distances, mesh_distance.h) and tabulated against the bytes received, with an SVG plot per
+// mesh and bit depth in DIR.
 //
 // Tables go to stdout, progress to stderr. Exit status: 0 when every mesh was read, encoded
 // and decoded losslessly; 1 otherwise; 2 on a usage error.
@@ -39,6 +43,7 @@
 #include "draco/compression/decode.h"
 #include "draco/compression/encode.h"
 #include "draco/mesh/mesh.h"
+#include "mesh_distance.h"
 #include "mesh_io.h"
 #include "sphere_mesh.h"
 #include "wavemesh/wavemesh.h"
@@ -69,11 +74,21 @@ double ratio(double a, double b) {
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* fmt, ...) {
   char buf[512];
-  va_list args;
+  va_list args, again;
   va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_copy(again, args);
+  const int n = std::vsnprintf(buf, sizeof buf, fmt, args);
   va_end(args);
-  return buf;
+  std::string out;
+  if (n >= 0 && static_cast<size_t>(n) < sizeof buf) {
+    out.assign(buf, static_cast<size_t>(n));
+  } else if (n >= 0) {  // longer than the buffer: format again at full length
+    out.resize(static_cast<size_t>(n) + 1);
+    std::vsnprintf(&out[0], out.size(), fmt, again);
+    out.resize(static_cast<size_t>(n));
+  }
+  va_end(again);
+  return out;
 }
 
 // Fixed-point with `digits` decimals, "-" for a missing figure.
@@ -470,6 +485,274 @@ MeshRow benchMesh(const InputMesh& in, int bits, int runs) {
     row.decode_ratio = ratio(row.wm_decode_ms, row.cl10.decode_ms);
   }
   return row;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rate-distortion: every level of a stream against the original surface
+
+// One point of a rate-distortion curve. Distances are symmetric (see mesh_distance.h) and
+// divided by the bounding-box diagonal of the original's referenced vertices.
+struct RdPoint {
+  int level = 0;
+  uint64_t vertices = 0;
+  uint64_t triangles = 0;
+  uint64_t bytes = 0;  // received: header + base + the chunks of the levels up to this one
+  double bpv = kNaN;   // 8 * bytes / input vertices
+  double rms = kNaN;
+  double hausdorff = kNaN;
+  double rms_to_original = kNaN, max_to_original = kNaN;      // samples of the level mesh
+  double rms_from_original = kNaN, max_from_original = kNaN;  // samples of the original
+};
+
+struct RdCurve {
+  bool ok = false;
+  std::string error;
+  std::vector<RdPoint> points;  // by level, bytes increasing
+};
+
+struct RdResult {
+  std::string name;
+  std::string path;
+  int bits = 0;
+  uint64_t vertices = 0;  // referenced vertices of the input
+  double diagonal = kNaN;
+  RdCurve adaptive, midpoint;
+  bool draco_ok = false;
+  std::string draco_error;
+  RdPoint draco;  // level unused
+  // The midpoint curve's RMS at each adaptive level's bytes (NaN: before its first point).
+  std::vector<double> midpoint_at_adaptive;
+  size_t checked = 0;
+  std::vector<int> equal_levels, above_levels;  // adaptive levels level with / above midpoint
+  bool same_pyramid = false;  // the same vertex and triangle counts at every level
+  size_t meshes_measured = 0;  // distinct level meshes measured (Draco's not counted)
+  size_t meshes_reused = 0;    // level meshes equal to one measured before, distances reused
+  double seconds = kNaN;
+  std::string svg_path;  // written plot, empty if none
+};
+
+void measureDistance(const std::vector<float>& positions, const std::vector<uint32_t>& indices,
+                     const wmbench::Surface& original, RdPoint* p) {
+  const wmbench::Surface level(positions, indices);
+  const wmbench::MeshDistance d = wmbench::meshDistance(level, original);
+  const double diagonal = original.boundingBoxDiagonal();
+  const double scale = diagonal > 0 ? 1.0 / diagonal : kNaN;
+  p->rms = d.rms * scale;
+  p->hausdorff = d.hausdorff * scale;
+  p->rms_to_original = d.a_to_b.rms * scale;
+  p->max_to_original = d.a_to_b.max * scale;
+  p->rms_from_original = d.b_to_a.rms * scale;
+  p->max_from_original = d.b_to_a.max * scale;
+}
+
+// Level meshes already measured against the original, to measure each distinct one once: the
+// two predictors usually give the same pyramid, whose level meshes are then equal (same
+// positions, same triangles in the same order) and so are their distances.
+class DistanceCache {
+ public:
+  explicit DistanceCache(const wmbench::Surface& original) : original_(original) {}
+
+  void measure(const wavemesh::Mesh& mesh, RdPoint* p) {
+    const uint64_t h = hash(mesh);
+    for (const Entry& e : entries_) {
+      if (e.hash == h && e.mesh.positions == mesh.positions && e.mesh.indices == mesh.indices) {
+        copyDistances(e.point, p);
+        ++reused_;
+        return;
+      }
+    }
+    measureDistance(mesh.positions, mesh.indices, original_, p);
+    entries_.push_back({h, mesh, *p});
+  }
+  size_t measured() const { return entries_.size(); }
+  size_t reused() const { return reused_; }
+
+ private:
+  struct Entry {
+    uint64_t hash;
+    wavemesh::Mesh mesh;
+    RdPoint point;
+  };
+  static uint64_t hash(const wavemesh::Mesh& mesh) {  // FNV-1a over the bytes
+    uint64_t h = 14695981039346656037ull;
+    auto add = [&h](const void* data, size_t size) {
+      const unsigned char* b = static_cast<const unsigned char*>(data);
+      for (size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    };
+    add(mesh.positions.data(), mesh.positions.size() * sizeof(float));
+    add(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
+    return h;
+  }
+  static void copyDistances(const RdPoint& from, RdPoint* to) {
+    to->rms = from.rms;
+    to->hausdorff = from.hausdorff;
+    to->rms_to_original = from.rms_to_original;
+    to->max_to_original = from.max_to_original;
+    to->rms_from_original = from.rms_from_original;
+    to->max_from_original = from.max_from_original;
+  }
+
+  const wmbench::Surface& original_;
+  std::vector<Entry> entries_;
+  size_t reused_ = 0;
+};
+
+// Encodes with `prediction` and measures the mesh of every level against the original.
+RdCurve rdCurve(const InputMesh& in, int bits, wavemesh::EncodeOptions::Prediction prediction,
+                DistanceCache* cache) {
+  RdCurve curve;
+  wavemesh::EncodeOptions options;
+  options.position_bits = bits;
+  options.prediction = prediction;
+  std::vector<uint8_t> stream;
+  wavemesh::StreamInfo info;
+  const wavemesh::Status status = wavemesh::encode(in.mesh, options, &stream, &info);
+  if (!status.ok()) {
+    curve.error = "wavemesh encode: " + status.message;
+    return curve;
+  }
+  const double v = static_cast<double>(in.input.vertexCount());
+  uint64_t received = 0;
+  for (size_t k = 0; k < info.levels.size(); ++k) {
+    received += info.levels[k].bytes;
+    wavemesh::DecodedMesh out;
+    const wavemesh::Status decoded =
+        wavemesh::decode(stream.data(), stream.size(), &out, static_cast<int>(k));
+    if (!decoded.ok()) {
+      curve.error = format("wavemesh decode of level %zu: %s", k, decoded.message.c_str());
+      return curve;
+    }
+    RdPoint p;
+    p.level = static_cast<int>(k);
+    p.vertices = out.mesh.vertexCount();
+    p.triangles = out.mesh.triangleCount();
+    p.bytes = received;
+    p.bpv = v > 0 ? 8.0 * static_cast<double>(received) / v : kNaN;
+    cache->measure(out.mesh, &p);
+    curve.points.push_back(p);
+  }
+  if (received != stream.size()) {
+    progress(format("%s: warning: the level chunks add up to %llu bytes, the stream has %zu",
+                    in.name.c_str(), static_cast<unsigned long long>(received), stream.size()));
+  }
+  curve.ok = !curve.points.empty();
+  if (!curve.ok) curve.error = "no level";
+  return curve;
+}
+
+// The RMS of `curve` at `bytes`: linear in bytes and in log RMS between the two points that
+// bracket it (linear in RMS if one is 0); the last point's beyond the end, where that stream
+// is complete; NaN before the first point, where that stream has decoded nothing yet.
+double rmsAtBytes(const std::vector<RdPoint>& curve, double bytes) {
+  if (curve.empty() || bytes < static_cast<double>(curve.front().bytes)) return kNaN;
+  if (bytes >= static_cast<double>(curve.back().bytes)) return curve.back().rms;
+  for (size_t i = 0; i + 1 < curve.size(); ++i) {
+    const double b0 = static_cast<double>(curve[i].bytes);
+    const double b1 = static_cast<double>(curve[i + 1].bytes);
+    if (bytes > b1) continue;
+    const double t = b1 > b0 ? (bytes - b0) / (b1 - b0) : 1.0;
+    const double r0 = curve[i].rms, r1 = curve[i + 1].rms;
+    if (r0 > 0 && r1 > 0) return std::exp((1 - t) * std::log(r0) + t * std::log(r1));
+    return (1 - t) * r0 + t * r1;
+  }
+  return curve.back().rms;
+}
+
+RdResult rateDistortion(const InputMesh& in, int bits, const wmbench::Surface& original) {
+  const Clock::time_point start = Clock::now();
+  RdResult r;
+  r.name = in.name;
+  r.path = in.path;
+  r.bits = bits;
+  r.vertices = in.input.vertexCount();
+  r.diagonal = original.boundingBoxDiagonal();
+  progress(format("%s: rate-distortion at %d bits, adaptive prediction", in.name.c_str(), bits));
+  DistanceCache cache(original);
+  r.adaptive = rdCurve(in, bits, wavemesh::EncodeOptions::Prediction::kAdaptive, &cache);
+  if (!r.adaptive.ok) progress(in.name + ": " + r.adaptive.error);
+  progress(format("%s: rate-distortion at %d bits, midpoint-only prediction", in.name.c_str(), bits));
+  r.midpoint = rdCurve(in, bits, wavemesh::EncodeOptions::Prediction::kMidpointOnly, &cache);
+  r.meshes_measured = cache.measured();
+  r.meshes_reused = cache.reused();
+  if (!r.midpoint.ok) progress(in.name + ": " + r.midpoint.error);
+
+  // Draco cl10: one point, its decoded mesh against the original.
+  const bool finite = std::all_of(in.input.positions.begin(), in.input.positions.end(),
+                                  [](float x) { return std::isfinite(x); });
+  if (!finite) {
+    r.draco_error = "draco skipped: non-finite coordinates";
+  } else {
+    progress(format("%s: rate-distortion at %d bits, draco cl10", in.name.c_str(), bits));
+    const std::unique_ptr<draco::Mesh> mesh = toDraco(in.input);
+    draco::Encoder encoder;
+    encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, bits);
+    encoder.SetSpeedOptions(0, 0);
+    draco::EncoderBuffer buffer;
+    const draco::Status status = encoder.EncodeMeshToBuffer(*mesh, &buffer);
+    if (!status.ok()) {
+      r.draco_error = "draco encode: " + status.error_msg_string();
+    } else {
+      draco::DecoderBuffer input;
+      input.Init(buffer.data(), buffer.size());
+      draco::Decoder decoder;
+      auto decoded = decoder.DecodeMeshFromBuffer(&input);
+      const draco::PointAttribute* position =
+          decoded.ok() ? decoded.value()->GetNamedAttribute(draco::GeometryAttribute::POSITION)
+                       : nullptr;
+      if (!decoded.ok()) {
+        r.draco_error = "draco decode: " + decoded.status().error_msg_string();
+      } else if (!position) {
+        r.draco_error = "draco decode: no position attribute";
+      } else {
+        const draco::Mesh& out = *decoded.value();
+        std::vector<float> positions(3 * size_t{out.num_points()});
+        for (uint32_t i = 0; i < out.num_points(); ++i) {
+          position->ConvertValue<float, 3>(position->mapped_index(draco::PointIndex(i)),
+                                           &positions[3 * size_t{i}]);
+        }
+        std::vector<uint32_t> indices;
+        indices.reserve(3 * size_t{out.num_faces()});
+        for (uint32_t f = 0; f < out.num_faces(); ++f) {
+          const draco::Mesh::Face& face = out.face(draco::FaceIndex(f));
+          for (int k = 0; k < 3; ++k) indices.push_back(face[k].value());
+        }
+        r.draco.vertices = out.num_points();
+        r.draco.triangles = out.num_faces();
+        r.draco.bytes = buffer.size();
+        r.draco.bpv = r.vertices ? 8.0 * static_cast<double>(buffer.size()) /
+                                       static_cast<double>(r.vertices)
+                                 : kNaN;
+        measureDistance(positions, indices, original, &r.draco);
+        r.draco_ok = true;
+      }
+    }
+  }
+  if (!r.draco_ok) progress(in.name + ": " + r.draco_error);
+
+  // Adaptive against midpoint at the same bytes received.
+  if (r.adaptive.ok && r.midpoint.ok) {
+    const std::vector<RdPoint>& a = r.adaptive.points;
+    const std::vector<RdPoint>& m = r.midpoint.points;
+    r.same_pyramid = a.size() == m.size();
+    for (size_t k = 0; k < a.size() && r.same_pyramid; ++k) {
+      r.same_pyramid = a[k].vertices == m[k].vertices && a[k].triangles == m[k].triangles;
+    }
+    for (const RdPoint& p : a) {
+      const double mid = rmsAtBytes(m, static_cast<double>(p.bytes));
+      r.midpoint_at_adaptive.push_back(mid);
+      if (!std::isfinite(mid) || !std::isfinite(p.rms)) continue;
+      ++r.checked;
+      const double tolerance = 1e-9 * std::max(mid, p.rms);
+      if (std::fabs(p.rms - mid) <= tolerance) {
+        r.equal_levels.push_back(p.level);
+      } else if (p.rms > mid) {
+        r.above_levels.push_back(p.level);
+      }
+    }
+  }
+  r.seconds = msSince(start) / 1000.0;
+  progress(format("%s: rate-distortion at %d bits done in %.1f s", in.name.c_str(), bits, r.seconds));
+  return r;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -877,6 +1160,285 @@ std::string ratioSummaryReport(const std::vector<BitsRun>& runs) {
   return out;
 }
 
+// A distance as a fraction of the diagonal, three significant digits.
+std::string distance(double x) {
+  if (!std::isfinite(x)) return "-";
+  return format("%.3e", x);
+}
+
+std::string levelList(const std::vector<int>& levels) {
+  std::string out;
+  for (int l : levels) out += (out.empty() ? "" : ", ") + std::to_string(l);
+  return out;
+}
+
+// The line that answers "is the adaptive curve below the midpoint one?".
+std::string rdVerdict(const RdResult& r) {
+  if (!r.adaptive.ok || !r.midpoint.ok) {
+    return "adaptive below midpoint at every level: n/a (a curve is missing)\n";
+  }
+  std::string out = format("adaptive below midpoint at every level: %s (%zu levels checked",
+                           r.checked > 0 && r.above_levels.empty() ? "yes" : "no", r.checked);
+  if (!r.equal_levels.empty()) {
+    out += std::string("; equal at level") + (r.equal_levels.size() > 1 ? "s " : " ") +
+           levelList(r.equal_levels);
+  }
+  if (!r.above_levels.empty()) {
+    out += std::string("; above at level") + (r.above_levels.size() > 1 ? "s " : " ") +
+           levelList(r.above_levels);
+  }
+  const size_t unchecked = r.adaptive.points.size() - r.checked;
+  if (unchecked > 0) {
+    out += format("; %zu level%s not checked: no midpoint figure at %s bytes", unchecked,
+                  unchecked > 1 ? "s" : "", unchecked > 1 ? "their" : "its");
+  }
+  return out + ")\n";
+}
+
+std::string rdReport(const RdResult& r) {
+  std::string out = "Rate-distortion of " + r.name +
+                    format(", %d-bit positions: bytes received against the symmetric RMS and "
+                           "Hausdorff distances to the original, as fractions of its "
+                           "bounding-box diagonal (%.6g)",
+                           r.bits, r.diagonal) +
+                    "; left the default (adaptive) prediction, \"mid\" the midpoint-only one\n\n";
+  const std::vector<std::string> header = {"level", "V", "bytes", "bpv", "RMS", "Hausdorff",
+                                           "mid V", "mid bytes", "mid bpv", "mid RMS",
+                                           "mid Hausdorff", "mid RMS at these bytes"};
+  const std::vector<bool> right(header.size(), true);
+  std::vector<std::vector<std::string>> cells;
+  const size_t levels = std::max(r.adaptive.points.size(), r.midpoint.points.size());
+  for (size_t k = 0; k < levels; ++k) {
+    std::vector<std::string> row = {std::to_string(k)};
+    for (const RdCurve* c : {&r.adaptive, &r.midpoint}) {
+      if (k < c->points.size()) {
+        const RdPoint& p = c->points[k];
+        row.insert(row.end(), {integer(p.vertices), integer(p.bytes), fixed(p.bpv, 3),
+                               distance(p.rms), distance(p.hausdorff)});
+      } else {
+        row.insert(row.end(), {"-", "-", "-", "-", "-"});
+      }
+    }
+    row.push_back(k < r.midpoint_at_adaptive.size() ? distance(r.midpoint_at_adaptive[k]) : "-");
+    cells.push_back(row);
+  }
+  out += markdownTable(header, cells, right);
+  out += "\n";
+  if (!r.adaptive.ok) out += "adaptive: " + r.adaptive.error + "\n";
+  if (!r.midpoint.ok) out += "midpoint: " + r.midpoint.error + "\n";
+  if (r.draco_ok) {
+    out += format("Draco cl10: V %llu, %llu bytes, %.3f bpv, RMS %s, Hausdorff %s\n",
+                  static_cast<unsigned long long>(r.draco.vertices),
+                  static_cast<unsigned long long>(r.draco.bytes), r.draco.bpv,
+                  distance(r.draco.rms).c_str(), distance(r.draco.hausdorff).c_str());
+  } else {
+    out += "Draco cl10: " + r.draco_error + "\n";
+  }
+  out += rdVerdict(r);
+  if (r.adaptive.ok && r.midpoint.ok) {
+    out += format("same pyramid (vertex and triangle counts of every level): %s\n",
+                  r.same_pyramid ? "yes" : "no");
+  }
+  out += format("measured in %.1f s (%zu distinct level meshes", r.seconds, r.meshes_measured);
+  if (r.meshes_reused > 0) {
+    out += format("; %zu midpoint level%s equal to the adaptive one, not measured twice",
+                  r.meshes_reused, r.meshes_reused > 1 ? "s" : "");
+  }
+  out += ")";
+  if (!r.svg_path.empty()) out += "; plot: " + r.svg_path;
+  return out + "\n";
+}
+
+std::string xmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// A step of 1, 2 or 5 times a power of ten, near `rough`.
+double niceStep(double rough) {
+  if (!(rough > 0)) return 1;
+  const double p = std::pow(10.0, std::floor(std::log10(rough)));
+  const double f = rough / p;
+  return (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10) * p;
+}
+
+// The RMS distance against bits per input vertex, log RMS, like Fig. 3 of the Wavemesh paper:
+// one polyline with a marker per level for each predictor, and Draco cl10's single point.
+std::string rdSvg(const RdResult& r) {
+  const double width = 760, height = 500;
+  const double left = 88, right = 24, top = 58, bottom = 64;
+  const double px0 = left, px1 = width - right, py0 = top, py1 = height - bottom;
+
+  // Ranges over everything plotted (RMS must be positive on a log axis).
+  double xmax = 0, ymin = kNaN, ymax = kNaN;
+  auto include = [&](const RdPoint& p) {
+    if (!std::isfinite(p.bpv) || !(p.rms > 0) || !std::isfinite(p.rms)) return;
+    xmax = std::max(xmax, p.bpv);
+    ymin = std::isfinite(ymin) ? std::min(ymin, p.rms) : p.rms;
+    ymax = std::isfinite(ymax) ? std::max(ymax, p.rms) : p.rms;
+  };
+  for (const RdPoint& p : r.adaptive.points) include(p);
+  for (const RdPoint& p : r.midpoint.points) include(p);
+  if (r.draco_ok) include(r.draco);
+  if (!std::isfinite(ymin)) ymin = ymax = 1e-3;
+  const double xstep = niceStep(std::max(xmax, 1e-9) / 8);
+  const double xtop = std::max(xstep, std::ceil(xmax * 1.02 / xstep) * xstep);
+  int dlo = static_cast<int>(std::floor(std::log10(ymin)));
+  int dhi = static_cast<int>(std::ceil(std::log10(ymax)));
+  if (dhi <= dlo) dhi = dlo + 1;
+  auto X = [&](double bpv) { return px0 + (px1 - px0) * bpv / xtop; };
+  auto Y = [&](double rms) {
+    return py1 - (py1 - py0) * (std::log10(rms) - dlo) / static_cast<double>(dhi - dlo);
+  };
+
+  std::string s;
+  s += format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+              "viewBox=\"0 0 %.0f %.0f\" font-family=\"Helvetica, Arial, sans-serif\">\n",
+              width, height, width, height);
+  s += format("<rect width=\"%.0f\" height=\"%.0f\" fill=\"white\"/>\n", width, height);
+  s += format("<text x=\"%.1f\" y=\"24\" font-size=\"17\" text-anchor=\"middle\">", width / 2) +
+       xmlEscape(r.name) + format(", %d-bit positions: RMS distance against rate</text>\n", r.bits);
+  s += format("<text x=\"%.1f\" y=\"43\" font-size=\"12\" fill=\"#555\" text-anchor=\"middle\">"
+              "symmetric surface distance to the original, one marker per level received</text>\n",
+              width / 2);
+
+  // Grid and ticks.
+  s += "<g stroke=\"#e4e4e4\" stroke-width=\"1\">\n";
+  for (int d = dlo; d < dhi; ++d) {
+    for (int m = 2; m <= 9; ++m) {
+      const double y = Y(m * std::pow(10.0, d));
+      s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#f2f2f2\"/>\n",
+                  px0, y, px1, y);
+    }
+  }
+  for (int d = dlo; d <= dhi; ++d) {
+    const double y = Y(std::pow(10.0, d));
+    s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>\n", px0, y, px1, y);
+  }
+  for (double x = 0; x <= xtop + xstep * 1e-6; x += xstep) {
+    s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>\n", X(x), py0, X(x), py1);
+  }
+  s += "</g>\n";
+  s += format("<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+              "stroke=\"#333\"/>\n",
+              px0, py0, px1 - px0, py1 - py0);
+  s += "<g font-size=\"12\" fill=\"#222\">\n";
+  for (double x = 0; x <= xtop + xstep * 1e-6; x += xstep) {
+    s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n", X(x),
+                py1, X(x), py1 + 5);
+    s += format("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n", X(x), py1 + 19,
+                std::round(x / xstep) * xstep);
+  }
+  for (int d = dlo; d <= dhi; ++d) {
+    const double y = Y(std::pow(10.0, d));
+    s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n", px0 - 5,
+                y, px0, y);
+    s += format("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">10<tspan dy=\"-6\" "
+                "font-size=\"9\">%d</tspan></text>\n",
+                px0 - 8, y + 4, d);
+    if (d < dhi) {
+      for (int m = 2; m <= 9; ++m) {
+        const double ym = Y(m * std::pow(10.0, d));
+        s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>\n",
+                    px0 - 3, ym, px0, ym);
+      }
+    }
+  }
+  s += "</g>\n";
+  s += format("<text x=\"%.1f\" y=\"%.1f\" font-size=\"13\" text-anchor=\"middle\">bits per input "
+              "vertex received (8 &#215; bytes / %llu vertices)</text>\n",
+              (px0 + px1) / 2, height - 18, static_cast<unsigned long long>(r.vertices));
+  s += format("<text transform=\"translate(22 %.1f) rotate(-90)\" font-size=\"13\" "
+              "text-anchor=\"middle\">RMS distance / bounding-box diagonal</text>\n",
+              (py0 + py1) / 2);
+
+  // Curves.
+  auto tooltip = [&](const char* what, const RdPoint& p) {
+    return format("<title>%s level %d: %llu vertices, %llu bytes, %.3f bpv, RMS %s, Hausdorff "
+                  "%s</title>",
+                  what, p.level, static_cast<unsigned long long>(p.vertices),
+                  static_cast<unsigned long long>(p.bytes), p.bpv, distance(p.rms).c_str(),
+                  distance(p.hausdorff).c_str());
+  };
+  struct Style {
+    const RdCurve* curve;
+    const char* name;
+    const char* colour;
+    bool square;
+  };
+  const Style styles[] = {{&r.midpoint, "midpoint-only", "#e07b00", true},
+                          {&r.adaptive, "adaptive", "#1f5fae", false}};
+  for (const Style& st : styles) {
+    std::string points;
+    std::string markers;
+    for (const RdPoint& p : st.curve->points) {
+      if (!std::isfinite(p.bpv) || !(p.rms > 0) || !std::isfinite(p.rms)) continue;
+      const double x = X(p.bpv), y = Y(p.rms);
+      points += format("%s%.2f,%.2f", points.empty() ? "" : " ", x, y);
+      if (st.square) {
+        markers += format("<rect x=\"%.2f\" y=\"%.2f\" width=\"7\" height=\"7\">%s</rect>\n",
+                          x - 3.5, y - 3.5, tooltip(st.name, p).c_str());
+      } else {
+        markers += format("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3.8\">%s</circle>\n", x, y,
+                          tooltip(st.name, p).c_str());
+      }
+    }
+    if (points.empty()) continue;
+    // (Concatenated: format() is for short strings.)
+    s += std::string("<polyline fill=\"none\" stroke=\"") + st.colour +
+         "\" stroke-width=\"1.8\" points=\"" + points + "\"/>\n";
+    s += std::string("<g fill=\"") + st.colour + "\" stroke=\"white\" stroke-width=\"0.8\">\n" +
+         markers + "</g>\n";
+  }
+  const char* draco_colour = "#c0262d";
+  auto diamond = [](double x, double y, double h) {
+    return format("M %.2f %.2f L %.2f %.2f L %.2f %.2f L %.2f %.2f Z", x, y - h, x + h, y, x,
+                  y + h, x - h, y);
+  };
+  if (r.draco_ok && r.draco.rms > 0 && std::isfinite(r.draco.rms)) {
+    const double x = X(r.draco.bpv), y = Y(r.draco.rms);
+    s += format("<path d=\"%s\" fill=\"%s\" stroke=\"white\" stroke-width=\"0.8\"><title>Draco "
+                "cl10: %llu bytes, %.3f bpv, RMS %s, Hausdorff %s</title></path>\n",
+                diamond(x, y, 6.5).c_str(), draco_colour,
+                static_cast<unsigned long long>(r.draco.bytes), r.draco.bpv,
+                distance(r.draco.rms).c_str(), distance(r.draco.hausdorff).c_str());
+    // Below the marker (the curves come down from the upper left), unless that is off the plot.
+    s += format("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\" fill=\"%s\" text-anchor=\"middle\">"
+                "Draco cl10</text>\n",
+                x, y + 21 <= py1 - 3 ? y + 21 : y - 11, draco_colour);
+  }
+
+  // Legend, top right inside the plot.
+  const double lx = px1 - 252, ly = py0 + 12;
+  s += format("<g font-size=\"12\" fill=\"#222\">\n<rect x=\"%.1f\" y=\"%.1f\" width=\"240\" "
+              "height=\"68\" fill=\"white\" fill-opacity=\"0.9\" stroke=\"#bbb\"/>\n",
+              lx, ly);
+  s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+              "stroke-width=\"1.8\"/><circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.8\" fill=\"%s\"/>"
+              "<text x=\"%.1f\" y=\"%.1f\">adaptive prediction (default)</text>\n",
+              lx + 10, ly + 16, lx + 34, ly + 16, styles[1].colour, lx + 22, ly + 16,
+              styles[1].colour, lx + 42, ly + 20);
+  s += format("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+              "stroke-width=\"1.8\"/><rect x=\"%.1f\" y=\"%.1f\" width=\"7\" height=\"7\" "
+              "fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">midpoint-only prediction</text>\n",
+              lx + 10, ly + 34, lx + 34, ly + 34, styles[0].colour, lx + 18.5, ly + 30.5,
+              styles[0].colour, lx + 42, ly + 38);
+  s += format("<path d=\"%s\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">Draco cl10 (full mesh)"
+              "</text>\n</g>\n",
+              diamond(lx + 22, ly + 52, 6).c_str(), draco_colour, lx + 42, ly + 56);
+  s += "</svg>\n";
+  return s;
+}
+
 double scalingRatio(const std::vector<ScalingRow>& rows) {
   const ScalingRow* small = nullptr;
   const ScalingRow* large = nullptr;
@@ -1078,11 +1640,89 @@ void jsonSummary(JsonWriter* j, const Summary& summary) {
   j->endObject();
 }
 
+void jsonRdPoint(JsonWriter* j, const RdPoint& p, bool with_level) {
+  j->beginObject();
+  if (with_level) j->field("level", p.level);
+  j->field("vertices", p.vertices);
+  j->field("triangles", p.triangles);
+  j->field("bytes", p.bytes);
+  j->field("bpv", p.bpv);
+  j->field("rms", p.rms);
+  j->field("hausdorff", p.hausdorff);
+  j->field("rms_to_original", p.rms_to_original);
+  j->field("max_to_original", p.max_to_original);
+  j->field("rms_from_original", p.rms_from_original);
+  j->field("max_from_original", p.max_from_original);
+  j->endObject();
+}
+
+void jsonRdCurve(JsonWriter* j, const char* name, const RdCurve& c) {
+  j->key(name);
+  j->beginObject();
+  j->field("ok", c.ok);
+  if (!c.error.empty()) j->field("error", c.error);
+  j->key("levels");
+  j->beginArray();
+  for (const RdPoint& p : c.points) jsonRdPoint(j, p, true);
+  j->endArray();
+  j->endObject();
+}
+
+void jsonRateDistortion(JsonWriter* j, const std::vector<RdResult>& results) {
+  j->key("rate_distortion");
+  j->beginArray();
+  for (const RdResult& r : results) {
+    j->beginObject();
+    j->field("mesh", r.name);
+    j->field("path", r.path);
+    j->field("position_bits", r.bits);
+    j->field("vertices", r.vertices);
+    j->field("bbox_diagonal", r.diagonal);
+    jsonRdCurve(j, "adaptive", r.adaptive);
+    jsonRdCurve(j, "midpoint", r.midpoint);
+    j->key("draco_cl10");
+    if (r.draco_ok) {
+      jsonRdPoint(j, r.draco, false);
+    } else {
+      j->beginObject();
+      j->field("error", r.draco_error);
+      j->endObject();
+    }
+    j->key("midpoint_rms_at_adaptive_bytes");
+    j->beginArray();
+    for (double x : r.midpoint_at_adaptive) j->value(x);
+    j->endArray();
+    j->field("levels_checked", static_cast<uint64_t>(r.checked));
+    j->key("levels_equal");
+    j->beginArray();
+    for (int l : r.equal_levels) j->value(l);
+    j->endArray();
+    j->key("levels_above");
+    j->beginArray();
+    for (int l : r.above_levels) j->value(l);
+    j->endArray();
+    j->field("adaptive_below_midpoint", r.checked > 0 && r.above_levels.empty());
+    j->field("same_pyramid", r.same_pyramid);
+    j->field("level_meshes_measured", static_cast<uint64_t>(r.meshes_measured));
+    j->field("level_meshes_reused", static_cast<uint64_t>(r.meshes_reused));
+    j->field("seconds", r.seconds);
+    if (r.svg_path.empty()) {
+      j->key("svg");
+      j->null();
+    } else {
+      j->field("svg", r.svg_path);
+    }
+    j->endObject();
+  }
+  j->endArray();
+}
+
 // Top level: "position_bits", "meshes" and "summary" are those of the first bit depth of the
 // run (the whole document when a single one was asked for, as before --bits took a list);
 // "by_bits" holds every bit depth, and "size_ratios" the summary table across them.
-std::string jsonReport(const std::vector<BitsRun>& runs, const std::vector<ScalingRow>& scaling,
-                       bool with_scaling, int runs_per_codec) {
+std::string jsonReport(const std::vector<BitsRun>& runs, const std::vector<RdResult>& rd,
+                       bool with_rd, const std::vector<ScalingRow>& scaling, bool with_scaling,
+                       int runs_per_codec) {
   JsonWriter j;
   j.beginObject();
   j.field("tool", "wavemesh-bench");
@@ -1139,6 +1779,7 @@ std::string jsonReport(const std::vector<BitsRun>& runs, const std::vector<Scali
   }
   j.endArray();
   j.endObject();
+  if (with_rd) jsonRateDistortion(&j, rd);
   if (with_scaling) {
     j.key("scaling");
     j.beginObject();
@@ -1198,19 +1839,22 @@ struct Options {
   std::string json;
   std::string markdown;
   bool generated = false;
+  std::string rate_distortion;  // directory of the SVG plots; empty: no rate-distortion
   std::vector<std::string> inputs;
 };
 
 void usage(FILE* to) {
   std::fprintf(to,
                "usage: wavemesh-bench [--bits N[,N...]] [--runs R] [--json OUT.json] [--markdown OUT.md]\n"
-               "                      [--generated-1m] FILES...\n"
+               "                      [--rate-distortion DIR] [--generated-1m] FILES...\n"
                "  FILES         .obj .off .ply .stl meshes; a directory stands for its mesh files\n"
                "  --bits N,...  quantization bits per coordinate, 8..24, or a comma-separated list\n"
                "                of them, each benchmarked in turn (default 12)\n"
                "  --runs R      encodes and decodes per codec and mesh; medians reported (default 5)\n"
                "  --json F      also write the results as JSON to F\n"
                "  --markdown F  also write the tables to F\n"
+               "  --rate-distortion DIR  also measure every level's distance to the original,\n"
+               "                for both predictors and Draco cl10; tables, and DIR/<mesh>-rd.svg\n"
                "  --generated-1m  scaling test on generated meshes of 50k and 1M vertices\n");
 }
 
@@ -1314,6 +1958,8 @@ int main(int argc, char** argv) {
       opt.json = needValue("--json");
     } else if (arg == "--markdown") {
       opt.markdown = needValue("--markdown");
+    } else if (arg == "--rate-distortion") {
+      opt.rate_distortion = needValue("--rate-distortion");
     } else if (arg == "--generated-1m") {
       opt.generated = true;
     } else if (arg == "--help" || arg == "-h") {
@@ -1335,12 +1981,49 @@ int main(int argc, char** argv) {
   if (!opt.inputs.empty() && files.empty()) all_ok = false;
   std::vector<BitsRun> runs(opt.bits.size());
   for (size_t b = 0; b < runs.size(); ++b) runs[b].bits = opt.bits[b];
+  const bool with_rd = !opt.rate_distortion.empty();
+  if (with_rd) {
+    std::error_code ec;
+    fs::create_directories(opt.rate_distortion, ec);
+    if (ec) {
+      std::fprintf(stderr, "wavemesh-bench: cannot create %s: %s\n", opt.rate_distortion.c_str(),
+                   ec.message().c_str());
+      return 1;
+    }
+  }
+  std::vector<RdResult> rd;
+  std::vector<std::string> plot_names;
   for (size_t i = 0; i < files.size(); ++i) {
     progress(format("[%zu/%zu] %s", i + 1, files.size(), files[i].c_str()));
     const InputMesh input = readInput(files[i]);
     for (BitsRun& run : runs) {
       run.rows.push_back(benchMesh(input, run.bits, opt.runs));
       if (!run.rows.back().error.empty()) all_ok = false;
+    }
+    if (!with_rd || !input.ok) continue;
+    // The plot's file name: the mesh file's stem, or its name, or name-index, whichever is
+    // not taken yet by an earlier input.
+    const fs::path path(files[i]);
+    std::string plot = path.stem().string();
+    auto taken = [&](const std::string& n) {
+      return std::find(plot_names.begin(), plot_names.end(), n) != plot_names.end();
+    };
+    if (taken(plot)) plot = path.filename().string();
+    if (taken(plot)) plot += format("-%zu", i + 1);
+    plot_names.push_back(plot);
+    const wmbench::Surface original(input.mesh.positions, input.mesh.indices);
+    for (const BitsRun& run : runs) {
+      RdResult r = rateDistortion(input, run.bits, original);
+      const std::string file =
+          plot + (runs.size() > 1 ? format("-%dbit", run.bits) : std::string()) + "-rd.svg";
+      const std::string svg_path = (fs::path(opt.rate_distortion) / file).string();
+      if (writeFile(svg_path, rdSvg(r))) {
+        r.svg_path = svg_path;
+      } else {
+        all_ok = false;
+      }
+      if (!r.adaptive.ok || !r.midpoint.ok || !r.draco_ok) all_ok = false;
+      rd.push_back(std::move(r));
     }
   }
   std::string report;
@@ -1351,6 +2034,7 @@ int main(int argc, char** argv) {
     }
     report += "\n" + ratioSummaryReport(runs);
   }
+  for (const RdResult& r : rd) report += "\n" + rdReport(r);
   if (!report.empty()) {
     std::fputs(report.c_str(), stdout);
     std::fflush(stdout);
@@ -1384,7 +2068,8 @@ int main(int argc, char** argv) {
 
   if (!opt.markdown.empty() && !writeFile(opt.markdown, report)) all_ok = false;
   if (!opt.json.empty() &&
-      !writeFile(opt.json, jsonReport(runs, scaling, opt.generated, opt.runs))) {
+      !writeFile(opt.json, jsonReport(runs, rd, !opt.rate_distortion.empty(), scaling,
+                                      opt.generated, opt.runs))) {
     all_ok = false;
   }
   return all_ok ? 0 : 1;
