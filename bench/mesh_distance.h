@@ -79,7 +79,7 @@ class Surface {
 
 // Distance from the samples of `from` to the surface `to`.
 struct OneSidedDistance {
-  double rms = 0;   // sqrt(sum w d^2 / sum w) over the triangle samples (0 if no area)
+  double rms = 0;   // sqrt(sum w d^2 / sum w) over the weighted samples (see sampleWeights())
   double mean = 0;  // sum w d / sum w
   double max = 0;   // over all samples, vertices included
   size_t samples = 0;
