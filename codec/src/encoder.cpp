@@ -274,11 +274,7 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     }
     for (size_t k = coarseVertices; k < w->decToGlobal.size(); ++k)
       pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
-    {
-      RangeEncoder rc(&geom);
-      encodeLevelGeometry(rc, geometryModels, {current, topo, refined, refined.topology, bits}, pos, midpointOnly);
-      rc.finish();
-    }
+    encodeLevelGeometry(geometryModels, {current, topo, refined, refined.topology, bits}, pos, midpointOnly, &geom);
     std::vector<uint8_t> chunk;
     appendSubStream(kRefinement, conn, &chunk);
     appendSubStream(kResiduals, geom, &chunk);

@@ -379,8 +379,9 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
 
 }  // namespace
 
-void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGeometry& g,
-                         const std::vector<int32_t>& pos, bool midpointOnly) {
+void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const std::vector<int32_t>& pos,
+                         bool midpointOnly, std::vector<uint8_t>* out) {
+  const GeometryModels plainStart = models;
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
   const std::vector<ResidualContext> contexts = residualContexts(g, pos);
@@ -445,16 +446,39 @@ void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGe
     tryEach(&LevelChoice::link, kLinkCount);
   }
 
+  // The level coded with the given choices into out, updating m.
+  auto codeLevel = [&](const LevelChoice* ch, GeometryModels& m, std::vector<uint8_t>* out) {
+    out->clear();
+    RangeEncoder rc(out);
+    for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
+      if (classCount[cl] != 0) writeChoice(rc, m, cl, ch[cl]);
+    std::vector<int32_t> mixed, mixedResiduals(3 * count);
+    mixedPredictions(contexts, ch, coarse, &mixed);
+    for (size_t i = 0; i < 3 * count; ++i) mixedResiduals[i] = pos[3 * firstNew + i] - mixed[i];
+    for (size_t k = 0; k < count; ++k) {
+      const LevelChoice& c = ch[contexts[k].edgeClass];
+      int32_t r[3];
+      residualsOf(c, mixed, mixedResiduals, k, r);
+      encodeResidual(rc, m, contexts[k], c.link, r);
+    }
+    rc.finish();
+  };
+  codeLevel(choice, models, out);
+  // On a small level the sample was the whole level, but the choice bits and the
+  // correction's mixed residuals were not counted: code it also with the plain midpoint and
+  // keep that if it is not larger, so that the better predictors never cost bytes.
+  const LevelChoice plain[GeometryModels::kEdgeClasses];
+  bool nonPlain = false;
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
-    if (classCount[cl] != 0) writeChoice(rc, models, cl, choice[cl]);
-  std::vector<int32_t> mixed, mixedResiduals(3 * count);
-  mixedPredictions(contexts, choice, coarse, &mixed);
-  for (size_t i = 0; i < 3 * count; ++i) mixedResiduals[i] = pos[3 * firstNew + i] - mixed[i];
-  for (size_t k = 0; k < count; ++k) {
-    const LevelChoice& ch = choice[contexts[k].edgeClass];
-    int32_t r[3];
-    residualsOf(ch, mixed, mixedResiduals, k, r);
-    encodeResidual(rc, models, contexts[k], ch.link, r);
+    nonPlain = nonPlain || (classCount[cl] != 0 && (choice[cl].stencil != 0 || choice[cl].rule != 0 ||
+                                                      choice[cl].correction != 0 || choice[cl].link != 0));
+  if (nonPlain && count <= 2 * kSearchSample) {
+    *trial = plainStart;
+    codeLevel(plain, *trial, &scratch);
+    if (scratch.size() <= out->size()) {
+      out->swap(scratch);
+      models = *trial;
+    }
   }
 }
 

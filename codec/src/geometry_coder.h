@@ -76,11 +76,12 @@ struct ResidualContext {
   int32_t normal[3];  // n scaled below 2^15, by axis
 };
 
-// Encoder: picks the cheapest predictor and correction (or, with `midpointOnly`, the
-// midpoint without correction), writes them and the residuals. `positions` holds the coarse
-// vertices followed by the new ones (their actual positions).
-void encodeLevelGeometry(RangeEncoder& rc, GeometryModels& models, const LevelGeometry& g,
-                         const std::vector<int32_t>& positions, bool midpointOnly);
+// Encoder: picks the cheapest predictors (or, with `midpointOnly`, the midpoint without
+// correction or link), and writes them and the residuals as the level's geometry
+// sub-stream into `out`. `positions` holds the coarse vertices followed by the new ones
+// (their actual positions).
+void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const std::vector<int32_t>& positions,
+                         bool midpointOnly, std::vector<uint8_t>* out);
 
 // Decoder: reads the level's geometry and appends the new vertices to `positions`. Returns
 // false if a decoded coordinate falls outside the grid (corrupt stream).
