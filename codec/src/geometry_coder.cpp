@@ -247,8 +247,8 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
   for (int ax = 0; ax < 3; ++ax) out[ax] = static_cast<int32_t>(std::clamp<int64_t>(p[ax], 0, maxq));
 }
 
-// Prediction of the normal-most residual from the two along-surface ones (link/2 times the
-// value that puts the residual vector in the plane normal to c.normal).
+// Prediction of the normal-most residual from the two along-surface ones (0, 1/2, 3/4 or 1
+// times, by link, the value that puts the residual vector in the plane normal to c.normal).
 int64_t linkedPrediction(const ResidualContext& c, int link, int64_t rb, int64_t rc) {
   const int64_t na = c.normal[c.order[0]];
   if (link == 0 || na == 0) return 0;
@@ -507,7 +507,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
     const int link = choice[c.edgeClass].link;
     int32_t q[3];
     predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, mixed, residuals, q);
-    int32_t coded[3];
+    int32_t coded[3] = {0, 0, 0};  // activity() reads the values not decoded yet, unused
     for (int role : {1, 2, 0})
       if (!models.residual[role][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
     const int64_t d = c.flip ? -int64_t{coded[0]} : int64_t{coded[0]};

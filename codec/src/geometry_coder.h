@@ -1,20 +1,25 @@
 // Geometry of a refinement level. Each new vertex is predicted in integers, and the residual
 // (position - prediction) is coded per axis with adaptive models.
 //
-// Predictors (chosen per level by the encoder, signalled in two bits):
+// The prediction of an edge vertex is a coarse stencil, optionally refined by a fine rule and
+// a neighbour correction; the encoder chooses the three, and the link of ResidualContext, per
+// level and per edge class (smooth, sharp), and signals them. Stencils:
 //   midpoint      the middle of the split coarse edge (the reference's lazy wavelet);
 //   butterfly     the 8-point butterfly stencil on the coarse mesh (midpoint when a wing is
 //                 missing);
+//   Hermite       the middle of the cubic between the edge's ends whose end tangents lie in
+//                 the tangent planes of the ends (vertex normals of the coarse mesh).
+// Fine rules:
 //   parallelogram the mean of the fine-mesh parallelograms p + q - r over the fine faces
 //                 (m, p, q) around the new vertex m whose p, q and opposite apex r are
-//                 already known (coarse vertices, or new vertices decoded before m);
-//                 butterfly when there is none;
+//                 already known (coarse vertices, or new vertices decoded before m); the
+//                 stencil when there is none;
 //   blend         along the surface the centroid of the known fine neighbours, across it the
-//                 butterfly: the centroid projected onto the tangent plane through the
-//                 butterfly point (coarse normal of the split edge, integer arithmetic).
-// Face centres are predicted by the centroid of their face. A per-level neighbour
-// correction may add a fraction of the mean residual of the new vertices decoded before on
-// the other edges of the same coarse faces.
+//                 stencil: the centroid projected onto the tangent plane through the stencil
+//                 point (coarse normal of the split edge, integer arithmetic).
+// Face centres are predicted by the centroid of their face. The neighbour correction adds
+// 1/2 or 1/4 of the mean residual of the new vertices decoded before on the other edges of
+// the same coarse faces. spec/compression-choices.md says why, with figures.
 //
 // Prediction and contexts are shared by encoder and decoder; the arithmetic is exact, so the
 // reconstruction is bit-exact on every platform.
@@ -34,7 +39,7 @@ enum Stencil : int { kMidpoint = 0, kButterfly = 1, kHermite = 2, kStencilCount 
 enum FineRule : int { kCoarseOnly = 0, kParallelogram = 1, kBlend = 2, kFineRuleCount = 3 };
 // Neighbour correction: none, 1/2 or 1/4 of the mean residual of the neighbours.
 constexpr int kCorrectionCount = 3;
-// Tangent-plane link: the residual across the surface is predicted as 0, 1/2 or 1 times
+// Tangent-plane link: the residual across the surface is predicted as 0, 1/2, 3/4 or 1 times
 // what keeps the residual vector in the coarse tangent plane (see ResidualContext).
 constexpr int kLinkCount = 4;
 
