@@ -15,17 +15,18 @@ namespace wavemesh {
 // 1/16 for the first 24 updates, 1/32 until 96, 1/64 until 400, then 1/128.
 struct BitModel {
   uint16_t p0 = 32768;
-  uint8_t shift = 4;
+  uint16_t shift = 4;  // not a char type: a store to it could alias anything (the coder's state)
   uint16_t countdown = 24;  // updates left at this rate
 
+  // Both outcomes are computed and one is selected, so that the compiler can do without a
+  // branch on the (unpredictable) bit.
   void update(int bit) {
-    if (bit) {
-      p0 -= p0 >> shift;
-      if (p0 < kMin) p0 = kMin;
-    } else {
-      p0 += (65536 - p0) >> shift;
-      if (p0 > kMax) p0 = kMax;
-    }
+    const uint32_t p = p0;
+    uint32_t down = p - (p >> shift);
+    down = down < kMin ? kMin : down;
+    uint32_t up = p + ((65536 - p) >> shift);
+    up = up > kMax ? kMax : up;
+    p0 = static_cast<uint16_t>(bit ? down : up);
     if (shift < 7 && --countdown == 0) {
       ++shift;
       countdown = shift == 5 ? 72 : 304;
@@ -92,26 +93,18 @@ class RangeDecoder {
 
   int decode(BitModel& m) {
     const uint32_t bound = (range_ >> 16) * m.p0;
-    int bit;
-    if (code_ < bound) {
-      range_ = bound;
-      bit = 0;
-    } else {
-      code_ -= bound;
-      range_ -= bound;
-      bit = 1;
-    }
+    const int bit = code_ >= bound;
+    // Selects rather than branches: the bit is as unpredictable as the data.
+    code_ -= bit ? bound : 0;
+    range_ = bit ? range_ - bound : bound;
     m.update(bit);
     normalize();
     return bit;
   }
   int decodeRaw() {
     range_ >>= 1;
-    int bit = 0;
-    if (code_ >= range_) {
-      code_ -= range_;
-      bit = 1;
-    }
+    const int bit = code_ >= range_;
+    code_ -= bit ? range_ : 0;
     normalize();
     return bit;
   }
@@ -146,8 +139,9 @@ struct UIntModel {
   BitModel high[kMaxLength][3];  // [length][first bit / second bit given first]
 
   void encode(RangeEncoder& rc, uint32_t value);
-  // Returns false when the decoded value exceeds 2^32 - 1 (corrupt data).
-  bool decode(RangeDecoder& rc, uint32_t* value);
+  // Returns false when the decoded value exceeds 2^32 - 1 (corrupt data). Inline (below):
+  // the geometry decoder calls it for every coordinate.
+  inline bool decode(RangeDecoder& rc, uint32_t* value);
 };
 
 // Signed integers: a zero flag, a sign, then |value| - 1 through a UIntModel.
@@ -157,7 +151,37 @@ struct SIntModel {
   UIntModel magnitude;
 
   void encode(RangeEncoder& rc, int32_t value);
-  bool decode(RangeDecoder& rc, int32_t* value);
+  inline bool decode(RangeDecoder& rc, int32_t* value);
 };
+
+bool UIntModel::decode(RangeDecoder& rc, uint32_t* value) {
+  int n = 0;
+  while (n < kMaxLength - 1 && rc.decode(length[n])) ++n;  // n <= 32
+  uint64_t v = 1;
+  if (n >= 1) {
+    const int b1 = rc.decode(high[n][0]);
+    v = (v << 1) | static_cast<uint64_t>(b1);
+    if (n >= 2) {
+      v = (v << 1) | static_cast<uint64_t>(rc.decode(high[n][1 + b1]));
+      for (int i = n - 3; i >= 0; --i) v = (v << 1) | static_cast<uint64_t>(rc.decodeRaw());
+    }
+  }
+  if (v - 1 > 0xFFFFFFFFull) return false;
+  *value = static_cast<uint32_t>(v - 1);
+  return true;
+}
+
+bool SIntModel::decode(RangeDecoder& rc, int32_t* value) {
+  if (rc.decode(zero)) {
+    *value = 0;
+    return true;
+  }
+  const int negative = rc.decode(sign);
+  uint32_t m;
+  if (!magnitude.decode(rc, &m) || m > 0x7FFFFFFEu) return false;
+  const int64_t mag = static_cast<int64_t>(m) + 1;
+  *value = static_cast<int32_t>(negative ? -mag : mag);
+  return true;
+}
 
 }  // namespace wavemesh

@@ -45,23 +45,6 @@ void UIntModel::encode(RangeEncoder& rc, uint32_t value) {
   for (int i = n - 3; i >= 0; --i) rc.encodeRaw(static_cast<int>((v >> i) & 1));
 }
 
-bool UIntModel::decode(RangeDecoder& rc, uint32_t* value) {
-  int n = 0;
-  while (n < kMaxLength - 1 && rc.decode(length[n])) ++n;  // n <= 32
-  uint64_t v = 1;
-  if (n >= 1) {
-    const int b1 = rc.decode(high[n][0]);
-    v = (v << 1) | static_cast<uint64_t>(b1);
-    if (n >= 2) {
-      v = (v << 1) | static_cast<uint64_t>(rc.decode(high[n][1 + b1]));
-      for (int i = n - 3; i >= 0; --i) v = (v << 1) | static_cast<uint64_t>(rc.decodeRaw());
-    }
-  }
-  if (v - 1 > 0xFFFFFFFFull) return false;
-  *value = static_cast<uint32_t>(v - 1);
-  return true;
-}
-
 void SIntModel::encode(RangeEncoder& rc, int32_t value) {
   rc.encode(zero, value == 0);
   if (value == 0) return;
@@ -69,19 +52,6 @@ void SIntModel::encode(RangeEncoder& rc, int32_t value) {
   const uint32_t mag = value < 0 ? static_cast<uint32_t>(-static_cast<int64_t>(value))
                                  : static_cast<uint32_t>(value);
   magnitude.encode(rc, mag - 1);
-}
-
-bool SIntModel::decode(RangeDecoder& rc, int32_t* value) {
-  if (rc.decode(zero)) {
-    *value = 0;
-    return true;
-  }
-  const int negative = rc.decode(sign);
-  uint32_t m;
-  if (!magnitude.decode(rc, &m) || m > 0x7FFFFFFEu) return false;
-  const int64_t mag = static_cast<int64_t>(m) + 1;
-  *value = static_cast<int32_t>(negative ? -mag : mag);
-  return true;
 }
 
 }  // namespace wavemesh
