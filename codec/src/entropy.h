@@ -18,15 +18,27 @@ struct BitModel {
   uint16_t shift = 4;  // not a char type: a store to it could alias anything (the coder's state)
   uint16_t countdown = 24;  // updates left at this rate
 
-  // Both outcomes are computed and one is selected, so that the compiler can do without a
-  // branch on the (unpredictable) bit.
   void update(int bit) {
+    if (bit) {
+      p0 -= p0 >> shift;
+      if (p0 < kMin) p0 = kMin;
+    } else {
+      p0 += (65536 - p0) >> shift;
+      if (p0 > kMax) p0 = kMax;
+    }
+    if (shift < 7 && --countdown == 0) {
+      ++shift;
+      countdown = shift == 5 ? 72 : 304;
+    }
+  }
+  // update() computing both outcomes and masking one in, without a branch on the bit.
+  void updateUnpredictable(int bit) {
     const uint32_t p = p0;
     uint32_t down = p - (p >> shift);
     down = down < kMin ? kMin : down;
     uint32_t up = p + ((65536 - p) >> shift);
     up = up > kMax ? kMax : up;
-    p0 = static_cast<uint16_t>(bit ? down : up);
+    p0 = static_cast<uint16_t>(up ^ ((up ^ down) & (0u - static_cast<uint32_t>(bit))));
     if (shift < 7 && --countdown == 0) {
       ++shift;
       countdown = shift == 5 ? 72 : 304;
@@ -92,19 +104,38 @@ class RangeDecoder {
   RangeDecoder(const uint8_t* data, size_t size);
 
   int decode(BitModel& m) {
-    const uint32_t bound = (range_ >> 16) * m.p0;
-    const int bit = code_ >= bound;
-    // Selects rather than branches: the bit is as unpredictable as the data.
-    code_ -= bit ? bound : 0;
-    range_ = bit ? range_ - bound : bound;
+    const uint64_t bound = (range_ >> 16) * m.p0;
+    int bit;
+    // A branch, not a select: most bits are well predicted, and a predicted branch lets the
+    // next decision start before this one is resolved.
+    if (code_ < bound) {
+      range_ = bound;
+      bit = 0;
+    } else {
+      code_ -= bound;
+      range_ -= bound;
+      bit = 1;
+    }
     m.update(bit);
+    normalize();
+    return bit;
+  }
+  // The same decision without a branch on its outcome: faster for bits near 1/2, which a
+  // branch would mispredict half the time.
+  int decodeUnpredictable(BitModel& m) {
+    const uint64_t bound = (range_ >> 16) * m.p0;
+    const int bit = code_ >= bound;
+    const uint64_t mask = 0 - static_cast<uint64_t>(bit);
+    code_ -= bound & mask;
+    range_ = bound + ((range_ - 2 * bound) & mask);  // 1: range - bound, 0: bound
+    m.updateUnpredictable(bit);
     normalize();
     return bit;
   }
   int decodeRaw() {
     range_ >>= 1;
     const int bit = code_ >= range_;
-    code_ -= bit ? range_ : 0;
+    code_ -= range_ & (0 - static_cast<uint64_t>(bit));
     normalize();
     return bit;
   }
@@ -119,15 +150,17 @@ class RangeDecoder {
   void normalize() {
     while (range_ < (1u << 24)) {
       range_ <<= 8;
-      code_ = (code_ << 8) | nextByte();
+      code_ = ((code_ << 8) | nextByte()) & 0xFFFFFFFFu;  // 32-bit arithmetic
     }
   }
 
   const uint8_t* data_;
   size_t size_;
   size_t pos_ = 0;
-  uint32_t code_ = 0;
-  uint32_t range_ = 0xFFFFFFFFu;
+  // 32-bit values held in 64-bit fields: a store through an int32_t or uint32_t pointer (the
+  // decoded positions and indices) cannot alias them, so callers' loops keep them in registers.
+  uint64_t code_ = 0;
+  uint64_t range_ = 0xFFFFFFFFu;
 };
 
 // Adaptive binarisation of unsigned integers: the bit length n of (value + 1) in unary
@@ -159,10 +192,10 @@ bool UIntModel::decode(RangeDecoder& rc, uint32_t* value) {
   while (n < kMaxLength - 1 && rc.decode(length[n])) ++n;  // n <= 32
   uint64_t v = 1;
   if (n >= 1) {
-    const int b1 = rc.decode(high[n][0]);
+    const int b1 = rc.decodeUnpredictable(high[n][0]);  // bits below the leading one: near 1/2
     v = (v << 1) | static_cast<uint64_t>(b1);
     if (n >= 2) {
-      v = (v << 1) | static_cast<uint64_t>(rc.decode(high[n][1 + b1]));
+      v = (v << 1) | static_cast<uint64_t>(rc.decodeUnpredictable(high[n][1 + b1]));
       for (int i = n - 3; i >= 0; --i) v = (v << 1) | static_cast<uint64_t>(rc.decodeRaw());
     }
   }
@@ -176,7 +209,7 @@ bool SIntModel::decode(RangeDecoder& rc, int32_t* value) {
     *value = 0;
     return true;
   }
-  const int negative = rc.decode(sign);
+  const int negative = rc.decodeUnpredictable(sign);
   uint32_t m;
   if (!magnitude.decode(rc, &m) || m > 0x7FFFFFFEu) return false;
   const int64_t mag = static_cast<int64_t>(m) + 1;

@@ -67,9 +67,8 @@ struct RefinedLevel {
 //   int flip(BitModel&, const uint32_t* edges, int count) -- is one of the `count`
 //                                             candidate edges (2 ids each) flipped?
 //   int side(BitModel&, const uint32_t* edges)  -- 1 if the first of the two is the one
-// Squared length of the edge of half-edge h.
-inline int64_t squaredLength(const std::vector<uint32_t>& tri, const std::vector<int32_t>& pos, int32_t h) {
-  const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
+// Squared length of the edge from vertex a to vertex b.
+inline int64_t squaredLength(const int32_t* pos, uint32_t a, uint32_t b) {
   int64_t s = 0;
   for (int ax = 0; ax < 3; ++ax) {
     const int64_t d = int64_t{pos[3 * a + ax]} - pos[3 * b + ax];
@@ -78,81 +77,98 @@ inline int64_t squaredLength(const std::vector<uint32_t>& tri, const std::vector
   return s;
 }
 
-// How many edges of h's face are strictly shorter than h's edge (0, 1 or 2), from the
-// squared length of every half-edge.
-inline int lengthRank(const std::vector<int64_t>& lengths, int32_t h) {
-  const int64_t l = lengths[h];
-  return (lengths[nextHalfEdge(h)] < l) + (lengths[prevHalfEdge(h)] < l);
+// Per half-edge h: how many edges of h's face are strictly shorter than h's edge (0, 1 or 2).
+inline void lengthRanks(const std::vector<uint32_t>& tri, const std::vector<int32_t>& positions, std::vector<uint8_t>* out) {
+  out->resize(tri.size());
+  uint8_t* rank = out->data();
+  const int32_t* pos = positions.data();
+  for (size_t f = 0; f + 2 < tri.size(); f += 3) {
+    const uint32_t a = tri[f], b = tri[f + 1], c = tri[f + 2];
+    const int64_t l0 = squaredLength(pos, a, b), l1 = squaredLength(pos, b, c), l2 = squaredLength(pos, c, a);
+    rank[f] = static_cast<uint8_t>((l1 < l0) + (l2 < l0));
+    rank[f + 1] = static_cast<uint8_t>((l2 < l1) + (l0 < l1));
+    rank[f + 2] = static_cast<uint8_t>((l0 < l2) + (l1 < l2));
+  }
 }
 
 template <class Symbols>
 bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
             const std::vector<int32_t>& positions, RefinementModels& models, Symbols& symbols, RefinedLevel* out) {
   const size_t halfEdges = coarse.size();
-  std::vector<int32_t> mid(halfEdges, -1);  // new vertex on each half-edge's edge, or -1
+  const int32_t* ctwin = topo.twin.data();
+  // mid[h]: the new vertex on half-edge h's edge, or -1.
+  out->edgeVertex.assign(halfEdges, -1);
+  int32_t* mid = out->edgeVertex.data();
   out->triangles.clear();
-  out->splitEdge.clear();
   out->centreFace.clear();
   out->regular = symbols.regular(models.regular) != 0;
+  const bool regular = out->regular;
 
   uint32_t next = vertexCount;
-  std::vector<int64_t> lengths;
-  if (!out->regular) {
-    lengths.resize(halfEdges);
-    for (size_t h = 0; h < halfEdges; ++h) lengths[h] = squaredLength(coarse, positions, static_cast<int32_t>(h));
-  }
+  std::vector<uint8_t> rankStore;
+  if (!regular) lengthRanks(coarse, positions, &rankStore);
+  const uint8_t* rank = rankStore.data();
+  // Written in place (at most one entry per half-edge), trimmed after the loop: no branch on
+  // the split bit, which is as unpredictable as the data.
+  out->splitEdge.resize(halfEdges);
+  int32_t* splitEdge = out->splitEdge.data();
+  size_t edgeVertices = 0;
   for (size_t f = 0; f < halfEdges; f += 3) {
     for (int i = 0; i < 3; ++i) {
       const int32_t h = static_cast<int32_t>(f) + i;
-      const int32_t t = topo.twin[h];
+      const int32_t t = ctwin[h];
       if (t >= 0 && t < h) {
         mid[h] = mid[t];  // decided when the edge was first visited
         continue;
       }
       int bit = 1;
-      if (!out->regular) {
+      if (!regular) {
         // Context: how many edges of this face are already known and how many of those are
         // split, and how long the edge is among the edges of its face and of the face
         // across (the long edges of a coarse face are the ones that were split).
-        int decided = 0, splits = 0;
+        int decided = 0, known = 0;
         for (int j = 0; j < 3; ++j) {
           if (j == i) continue;
           const int32_t g = static_cast<int32_t>(f) + j;
-          const int32_t gt = topo.twin[g];
-          if (g < h || (gt >= 0 && gt < h)) {  // visited already
-            ++decided;
-            splits += mid[g] >= 0 || (gt >= 0 && mid[gt] >= 0);
-          }
+          const int32_t gt = ctwin[g];
+          const bool across = gt >= 0;
+          const int visited = (g < h) | (across & (gt < h));  // visited already
+          const int split = (mid[g] >= 0) | (across & (mid[across ? gt : g] >= 0));
+          decided += visited;
+          known += visited & split;
         }
-        const int rank = lengthRank(lengths, h);
-        const int rankAcross = t < 0 ? 3 : lengthRank(lengths, t);
-        const int ctx = ((decided * (decided + 1) / 2 + splits) * 3 + rank) * 4 + rankAcross;
+        const int rankAcross = t < 0 ? 3 : rank[t];
+        const int ctx = ((decided * (decided + 1) / 2 + known) * 3 + rank[h]) * 4 + rankAcross;
         bit = symbols.split(models.split[ctx], coarse[h], coarse[nextHalfEdge(h)]);
       }
-      if (bit) {
-        if (next >= kMaxVertices) return false;
-        mid[h] = static_cast<int32_t>(next);
-        if (t >= 0) mid[t] = mid[h];
-        out->splitEdge.push_back(h);
-        symbols.newVertex(next, h);
-        ++next;
-      }
+      if (bit && next >= kMaxVertices) return false;
+      const int32_t m = static_cast<int32_t>(next);
+      mid[h] = bit ? m : mid[h];
+      if (t >= 0) mid[t] = bit ? m : mid[t];
+      splitEdge[edgeVertices] = h;
+      edgeVertices += static_cast<size_t>(bit);
+      if (bit) symbols.newVertex(next, h);
+      next += static_cast<uint32_t>(bit);
     }
   }
+  out->splitEdge.resize(edgeVertices);
 
-  out->edgeVertex = mid;
+  // Centre bits, and the number of fine faces each coarse face becomes.
   const size_t faceCount = halfEdges / 3;
   std::vector<int32_t> centre(faceCount, -1);
-  if (!out->regular) {
-    for (size_t f = 0; f < faceCount; ++f) {
-      if (mid[3 * f] >= 0 || mid[3 * f + 1] >= 0 || mid[3 * f + 2] >= 0) continue;
-      if (!symbols.centre(models.centre, &coarse[3 * f])) continue;
+  std::vector<uint8_t> splitCount(faceCount);
+  size_t fineFaces = 0;
+  for (size_t f = 0; f < faceCount; ++f) {
+    const int count = (mid[3 * f] >= 0) + (mid[3 * f + 1] >= 0) + (mid[3 * f + 2] >= 0);
+    splitCount[f] = static_cast<uint8_t>(count);
+    if (!regular && count == 0 && symbols.centre(models.centre, &coarse[3 * f])) {
       if (next >= kMaxVertices) return false;
       centre[f] = static_cast<int32_t>(next);
       out->centreFace.push_back(static_cast<uint32_t>(f));
       symbols.newCentre(next, &coarse[3 * f]);
       ++next;
     }
+    fineFaces += centre[f] >= 0 ? 3 : count + 1;
   }
 
   // The finer mesh and its adjacency, from the structure of each refinement pattern: the
@@ -160,11 +176,6 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   // half-edges running along it (one, or two halves around its new vertex) meet those of the
   // face across. along[2h + part] is the fine half-edge on part 0 (from the start of coarse
   // half-edge h to its new vertex, or to its end) or part 1 (new vertex to end).
-  size_t fineFaces = 0;
-  for (size_t f = 0; f < faceCount; ++f) {
-    const int splits = (mid[3 * f] >= 0) + (mid[3 * f + 1] >= 0) + (mid[3 * f + 2] >= 0);
-    fineFaces += centre[f] >= 0 ? 3 : splits + 1;
-  }
   if (fineFaces > kMaxTriangles) return false;
   std::vector<uint32_t>& ft = out->triangles;
   std::vector<int32_t>& twin = out->topology.twin;
@@ -184,10 +195,8 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     twin[b] = a;
   };
   std::vector<uint32_t> firstSub(faceCount);  // first fine face of each coarse face
-  std::vector<uint8_t> splitCount(faceCount);
   for (size_t f = 0; f < halfEdges; f += 3) {
     firstSub[f / 3] = static_cast<uint32_t>(written / 3);
-    splitCount[f / 3] = static_cast<uint8_t>((mid[f] >= 0) + (mid[f + 1] >= 0) + (mid[f + 2] >= 0));
     const uint32_t v[3] = {coarse[f], coarse[f + 1], coarse[f + 2]};
     const int32_t m[3] = {mid[f], mid[f + 1], mid[f + 2]};  // m[i] on edge v[i] v[i+1]
     const int splits = splitCount[f / 3];
@@ -315,10 +324,17 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   fine.triangles = &out->triangles;
   fine.valence.assign(next, 0);
   fine.vertexEdge.assign(next, -1);
+  uint32_t* valence = fine.valence.data();
+  int32_t* vertexEdge = fine.vertexEdge.data();
+  const uint32_t* ftri = out->triangles.data();
+  const int32_t* ftwin = twin.data();
   for (size_t e = 0; e < fineHalfEdges; ++e) {
-    const uint32_t v = out->triangles[e];
-    ++fine.valence[v];
-    if (twin[e] < 0 || fine.vertexEdge[v] < 0) fine.vertexEdge[v] = static_cast<int32_t>(e);
+    const uint32_t v = ftri[e];
+    ++valence[v];
+    // A select, not a branch (the first half-edge of each vertex is hard to predict): the
+    // boundary half-edge, or the first one.
+    const int32_t current = vertexEdge[v];
+    vertexEdge[v] = (ftwin[e] | current) < 0 ? static_cast<int32_t>(e) : current;
   }
   return true;
 }
