@@ -17,7 +17,7 @@ namespace wavemesh {
 // contexts see only a few thousand decisions.)
 struct BitModel {
   uint16_t p0 = 32768;
-  uint8_t shift = 3;
+  uint16_t shift = 3;  // not a char type: a store to it could alias anything (the coder's state)
   uint16_t countdown = 8;  // updates left at this rate
 
   void update(int bit) {
@@ -28,6 +28,20 @@ struct BitModel {
       p0 += (65536 - p0) >> shift;
       if (p0 > kMax) p0 = kMax;
     }
+    age();
+  }
+  // update() computing both outcomes and masking one in, without a branch on the bit.
+  void updateUnpredictable(int bit) {
+    const uint32_t p = p0;
+    uint32_t down = p - (p >> shift);
+    down = down < kMin ? kMin : down;
+    uint32_t up = p + ((65536 - p) >> shift);
+    up = up > kMax ? kMax : up;
+    p0 = static_cast<uint16_t>(up ^ ((up ^ down) & (0u - static_cast<uint32_t>(bit))));
+    age();
+  }
+  // The rate schedule above, one update older.
+  void age() {
     if (shift < 6 && --countdown == 0) {
       ++shift;
       countdown = shift == 4 ? 24 : 72;
@@ -93,8 +107,10 @@ class RangeDecoder {
   RangeDecoder(const uint8_t* data, size_t size);
 
   int decode(BitModel& m) {
-    const uint32_t bound = (range_ >> 16) * m.p0;
+    const uint64_t bound = (range_ >> 16) * m.p0;
     int bit;
+    // A branch, not a select: most bits are well predicted, and a predicted branch lets the
+    // next decision start before this one is resolved.
     if (code_ < bound) {
       range_ = bound;
       bit = 0;
@@ -107,13 +123,22 @@ class RangeDecoder {
     normalize();
     return bit;
   }
+  // The same decision without a branch on its outcome: faster for bits near 1/2, which a
+  // branch would mispredict half the time.
+  int decodeUnpredictable(BitModel& m) {
+    const uint64_t bound = (range_ >> 16) * m.p0;
+    const int bit = code_ >= bound;
+    const uint64_t mask = 0 - static_cast<uint64_t>(bit);
+    code_ -= bound & mask;
+    range_ = bound + ((range_ - 2 * bound) & mask);  // 1: range - bound, 0: bound
+    m.updateUnpredictable(bit);
+    normalize();
+    return bit;
+  }
   int decodeRaw() {
     range_ >>= 1;
-    int bit = 0;
-    if (code_ >= range_) {
-      code_ -= range_;
-      bit = 1;
-    }
+    const int bit = code_ >= range_;
+    code_ -= range_ & (0 - static_cast<uint64_t>(bit));
     normalize();
     return bit;
   }
@@ -128,15 +153,17 @@ class RangeDecoder {
   void normalize() {
     while (range_ < (1u << 24)) {
       range_ <<= 8;
-      code_ = (code_ << 8) | nextByte();
+      code_ = ((code_ << 8) | nextByte()) & 0xFFFFFFFFu;  // 32-bit arithmetic
     }
   }
 
   const uint8_t* data_;
   size_t size_;
   size_t pos_ = 0;
-  uint32_t code_ = 0;
-  uint32_t range_ = 0xFFFFFFFFu;
+  // 32-bit values held in 64-bit fields: a store through an int32_t or uint32_t pointer (the
+  // decoded positions and indices) cannot alias them, so callers' loops keep them in registers.
+  uint64_t code_ = 0;
+  uint64_t range_ = 0xFFFFFFFFu;
 };
 
 // Adaptive binarisation of unsigned integers: the bit length n of (value + 1) in unary
@@ -148,8 +175,9 @@ struct UIntModel {
   BitModel high[kMaxLength][3];  // [length][first bit / second bit given first]
 
   void encode(RangeEncoder& rc, uint32_t value);
-  // Returns false when the decoded value exceeds 2^32 - 1 (corrupt data).
-  bool decode(RangeDecoder& rc, uint32_t* value);
+  // Returns false when the decoded value exceeds 2^32 - 1 (corrupt data). Inline (below):
+  // the geometry decoder calls it for every coordinate.
+  inline bool decode(RangeDecoder& rc, uint32_t* value);
 };
 
 // Signed integers: a zero flag, a sign, then |value| - 1 through a UIntModel.
@@ -159,7 +187,37 @@ struct SIntModel {
   UIntModel magnitude;
 
   void encode(RangeEncoder& rc, int32_t value);
-  bool decode(RangeDecoder& rc, int32_t* value);
+  inline bool decode(RangeDecoder& rc, int32_t* value);
 };
+
+bool UIntModel::decode(RangeDecoder& rc, uint32_t* value) {
+  int n = 0;
+  while (n < kMaxLength - 1 && rc.decode(length[n])) ++n;  // n <= 32
+  uint64_t v = 1;
+  if (n >= 1) {
+    const int b1 = rc.decodeUnpredictable(high[n][0]);  // bits below the leading one: near 1/2
+    v = (v << 1) | static_cast<uint64_t>(b1);
+    if (n >= 2) {
+      v = (v << 1) | static_cast<uint64_t>(rc.decodeUnpredictable(high[n][1 + b1]));
+      for (int i = n - 3; i >= 0; --i) v = (v << 1) | static_cast<uint64_t>(rc.decodeRaw());
+    }
+  }
+  if (v - 1 > 0xFFFFFFFFull) return false;
+  *value = static_cast<uint32_t>(v - 1);
+  return true;
+}
+
+bool SIntModel::decode(RangeDecoder& rc, int32_t* value) {
+  if (rc.decode(zero)) {
+    *value = 0;
+    return true;
+  }
+  const int negative = rc.decodeUnpredictable(sign);
+  uint32_t m;
+  if (!magnitude.decode(rc, &m) || m > 0x7FFFFFFEu) return false;
+  const int64_t mag = static_cast<int64_t>(m) + 1;
+  *value = static_cast<int32_t>(negative ? -mag : mag);
+  return true;
+}
 
 }  // namespace wavemesh
