@@ -405,14 +405,16 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   std::unique_ptr<GeometryModels> trial(new GeometryModels);
   std::vector<uint8_t> scratch;
   std::vector<size_t> members;
-  auto trialBytes = [&](const LevelChoice& ch) {
+  // Bytes of the trial coding, or SIZE_MAX as soon as it passes `bound` bytes.
+  auto trialBytes = [&](const LevelChoice& ch, size_t bound) {
     *trial = models;
     scratch.clear();
     RangeEncoder trc(&scratch);
-    for (size_t k : members) {
+    for (size_t i = 0; i < members.size(); ++i) {
       int32_t r[3];
-      residualsOf(ch, coarse[ch.stencil], residuals[ch.stencil], k, r);
-      encodeResidual(trc, *trial, contexts[k], ch.link, r);
+      residualsOf(ch, coarse[ch.stencil], residuals[ch.stencil], members[i], r);
+      encodeResidual(trc, *trial, contexts[members[i]], ch.link, r);
+      if (scratch.size() > bound) return SIZE_MAX;
     }
     trc.finish();
     return scratch.size();
@@ -430,13 +432,13 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     // One parameter at a time, the others at their best so far (a full search over the 108
     // combinations finds streams under 0.1 % smaller, at several times the cost).
     best.link = 2;
-    size_t bestBytes = trialBytes(best);
+    size_t bestBytes = trialBytes(best, SIZE_MAX);
     auto tryEach = [&](int LevelChoice::*field, int values) {
       LevelChoice ch = best;
       for (int v = 0; v < values; ++v) {
         if (v == best.*field) continue;
         ch.*field = v;
-        const size_t bytes = trialBytes(ch);
+        const size_t bytes = trialBytes(ch, bestBytes);
         if (bytes < bestBytes) bestBytes = bytes, best = ch;
       }
     };
