@@ -114,11 +114,16 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   int32_t* splitEdge = out->splitEdge.data();
   size_t edgeVertices = 0;
   for (size_t f = 0; f < halfEdges; f += 3) {
+    // mid of this face's half-edges visited so far: no later visit in the face changes them
+    // (a decision writes its own half-edge and its twin, which is not visited yet), and
+    // reading them from here keeps the chain from bit to context out of memory.
+    int32_t visitedMid[3] = {-1, -1, -1};
+#pragma GCC unroll 3
     for (int i = 0; i < 3; ++i) {
       const int32_t h = static_cast<int32_t>(f) + i;
       const int32_t t = ctwin[h];
       if (t >= 0 && t < h) {
-        mid[h] = mid[t];  // decided when the edge was first visited
+        mid[h] = visitedMid[i] = mid[t];  // decided when the edge was first visited
         continue;
       }
       int bit = 1;
@@ -133,7 +138,7 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
           const int32_t gt = ctwin[g];
           const bool across = gt >= 0;
           const int visited = (g < h) | (across & (gt < h));  // visited already
-          const int split = (mid[g] >= 0) | (across & (mid[across ? gt : g] >= 0));
+          const int split = ((j < i ? visitedMid[j] : mid[g]) >= 0) | (across & (mid[across ? gt : g] >= 0));
           decided += visited;
           known += visited & split;
         }
@@ -143,7 +148,7 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       }
       if (bit && next >= kMaxVertices) return false;
       const int32_t m = static_cast<int32_t>(next);
-      mid[h] = bit ? m : mid[h];
+      mid[h] = visitedMid[i] = bit ? m : mid[h];
       if (t >= 0) mid[t] = bit ? m : mid[t];
       splitEdge[edgeVertices] = h;
       edgeVertices += static_cast<size_t>(bit);
@@ -157,10 +162,14 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   const size_t faceCount = halfEdges / 3;
   std::vector<int32_t> centre(faceCount, -1);
   std::vector<uint8_t> splitCount(faceCount);
+  std::vector<uint32_t> oneSplit(faceCount);  // the faces with one split edge, in order
+  size_t oneSplitCount = 0;
   size_t fineFaces = 0;
   for (size_t f = 0; f < faceCount; ++f) {
     const int count = (mid[3 * f] >= 0) + (mid[3 * f + 1] >= 0) + (mid[3 * f + 2] >= 0);
     splitCount[f] = static_cast<uint8_t>(count);
+    oneSplit[oneSplitCount] = static_cast<uint32_t>(f);
+    oneSplitCount += count == 1;
     if (!regular && count == 0 && symbols.centre(models.centre, &coarse[3 * f])) {
       if (next >= kMaxVertices) return false;
       centre[f] = static_cast<int32_t>(next);
@@ -276,8 +285,9 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
         if (out->triangles[3 * s + k] == a && out->triangles[3 * s + (k + 1) % 3] == b) return s;
     return -1;
   };
-  for (size_t f = 0; f < faceCount; ++f) {
-    if (splitCount[f] != 1 || involved[f]) continue;
+  for (size_t k = 0; k < oneSplitCount; ++k) {
+    const size_t f = oneSplit[k];
+    if (involved[f]) continue;
     const size_t h0 = 3 * f;
     const int i = mid[h0] >= 0 ? 0 : mid[h0 + 1] >= 0 ? 1 : 2;
     const int32_t left = static_cast<int32_t>(h0 + (i + 2) % 3), right = static_cast<int32_t>(h0 + (i + 1) % 3);
