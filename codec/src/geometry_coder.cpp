@@ -44,6 +44,18 @@ void scaleBelow(int64_t* n, int bits) {
   for (int ax = 0; ax < 3; ++ax) n[ax] = n[ax] >= 0 ? n[ax] >> shift : -((-n[ax]) >> shift);
 }
 
+// Twice the area vector of face (a, b, c): (b - a) x (c - a).
+void faceAreaVector(const std::vector<int32_t>& pos, uint32_t a, uint32_t b, uint32_t c, int64_t* n) {
+  int64_t u[3], w[3];
+  for (int ax = 0; ax < 3; ++ax) {
+    u[ax] = int64_t{pos[3 * b + ax]} - pos[3 * a + ax];
+    w[ax] = int64_t{pos[3 * c + ax]} - pos[3 * a + ax];
+  }
+  n[0] = u[1] * w[2] - u[2] * w[1];
+  n[1] = u[2] * w[0] - u[0] * w[2];
+  n[2] = u[0] * w[1] - u[1] * w[0];
+}
+
 // Normal of every coarse vertex for the Hermite stencil: the sum of the area vectors of its
 // faces (each shifted right by 2 * bits - 34 when bits > 17, so that sums over any valence
 // stay in 64 bits), scaled below 2^15.
@@ -53,12 +65,8 @@ std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int
   std::vector<int64_t> n(3 * static_cast<size_t>(g.coarseTopo.vertexEdge.size()), 0);
   for (size_t f = 0; f < tri.size(); f += 3) {
     const uint32_t a = tri[f], b = tri[f + 1], c = tri[f + 2];
-    int64_t u[3], w[3];
-    for (int ax = 0; ax < 3; ++ax) {
-      u[ax] = int64_t{pos[3 * b + ax]} - pos[3 * a + ax];
-      w[ax] = int64_t{pos[3 * c + ax]} - pos[3 * a + ax];
-    }
-    int64_t fn[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    int64_t fn[3];
+    faceAreaVector(pos, a, b, c, fn);
     for (int ax = 0; ax < 3; ++ax) fn[ax] = fn[ax] >= 0 ? fn[ax] >> shift : -((-fn[ax]) >> shift);
     for (uint32_t v : {a, b, c})
       for (int ax = 0; ax < 3; ++ax) n[3 * v + ax] += fn[ax];
@@ -183,29 +191,12 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
   return mean(sum, count, out);
 }
 
-// Twice the summed area vectors of the coarse faces beside half-edge h.
-void edgeNormal(const LevelGeometry& g, const std::vector<int32_t>& pos, int32_t h, int64_t* n) {
-  const std::vector<uint32_t>& tri = g.coarse;
-  auto at = [&](uint32_t v, int ax) { return int64_t{pos[3 * v + ax]}; };
-  auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
-    const int64_t u[3] = {at(b, 0) - at(a, 0), at(b, 1) - at(a, 1), at(b, 2) - at(a, 2)};
-    const int64_t w[3] = {at(c, 0) - at(a, 0), at(c, 1) - at(a, 1), at(c, 2) - at(a, 2)};
-    n[0] += u[1] * w[2] - u[2] * w[1];
-    n[1] += u[2] * w[0] - u[0] * w[2];
-    n[2] += u[0] * w[1] - u[1] * w[0];
-  };
-  n[0] = n[1] = n[2] = 0;
-  const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
-  add(a, b, tri[prevHalfEdge(h)]);
-  const int32_t t = g.coarseTopo.twin[h];
-  if (t >= 0) add(b, a, tri[prevHalfEdge(t)]);
-}
-
-// Prediction of new vertex k (id firstNew + k) under `predictor` and `correction`, clamped
-// to the grid. `coarse` holds the coarse predictions of the predictor's family, `residuals`
-// the residuals against them of the vertices before k.
+// Prediction of new vertex k (id firstNew + k) under fine `rule` and `correction`, clamped
+// to the grid. `coarse` holds the coarse (stencil) predictions, `residuals` the residuals
+// against them of the vertices before k, `normal` the scaled coarse normal of k's context.
 void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t firstNew, size_t k, int rule,
-             int correction, const std::vector<int32_t>& coarse, const std::vector<int32_t>& residuals, int32_t* out) {
+             int correction, const std::vector<int32_t>& coarse, const std::vector<int32_t>& residuals,
+             const int32_t* normal, int32_t* out) {
   int64_t p[3] = {coarse[3 * k], coarse[3 * k + 1], coarse[3 * k + 2]};
   const bool edgeVertex = k < g.level.splitEdge.size();
   if (edgeVertex && rule == kParallelogram) {
@@ -215,12 +206,11 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
   }
   if (edgeVertex && rule == kBlend) {
     // Along the surface the centroid of the known fine neighbours, across it the stencil:
-    // p + (c - p) - n (n . (c - p)) / (n . n), n the coarse normal scaled below 2^15.
+    // p + (c - p) - n (n . (c - p)) / (n . n), n the coarse normal of the split edge (the
+    // area vectors of its faces, scaled below 2^15: ResidualContext::normal).
     int64_t c[3];
     if (neighbourCentroid(g, pos, firstNew + static_cast<uint32_t>(k), c)) {
-      int64_t n[3];
-      edgeNormal(g, pos, g.level.splitEdge[k], n);
-      scaleBelow(n, 15);
+      const int64_t n[3] = {normal[0], normal[1], normal[2]};
       const int64_t nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
       const int64_t d[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
       const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
@@ -334,15 +324,6 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
   const std::vector<uint32_t>& tri = g.coarse;
   std::vector<ResidualContext> out;
   out.reserve(g.level.splitEdge.size() + g.level.centreFace.size());
-  auto at = [&](uint32_t v, int ax) { return int64_t{pos[3 * v + ax]}; };
-  // Twice the area vector of face (a, b, c), accumulated into n.
-  auto addNormal = [&](uint32_t a, uint32_t b, uint32_t c, int64_t* n) {
-    const int64_t u[3] = {at(b, 0) - at(a, 0), at(b, 1) - at(a, 1), at(b, 2) - at(a, 2)};
-    const int64_t w[3] = {at(c, 0) - at(a, 0), at(c, 1) - at(a, 1), at(c, 2) - at(a, 2)};
-    n[0] += u[1] * w[2] - u[2] * w[1];
-    n[1] += u[2] * w[0] - u[0] * w[2];
-    n[2] += u[0] * w[1] - u[1] * w[0];
-  };
   auto make = [&](const int64_t* n) {
     ResidualContext rc;
     rc.edgeClass = 0;
@@ -360,18 +341,18 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
   };
   for (int32_t h : g.level.splitEdge) {
     const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
-    int64_t n1[3] = {0, 0, 0}, n2[3] = {0, 0, 0};
-    addNormal(a, b, tri[prevHalfEdge(h)], n1);
+    int64_t n1[3], n2[3] = {0, 0, 0};
+    faceAreaVector(pos, a, b, tri[prevHalfEdge(h)], n1);
     const int32_t t = g.coarseTopo.twin[h];
-    if (t >= 0) addNormal(b, a, tri[prevHalfEdge(t)], n2);
+    if (t >= 0) faceAreaVector(pos, b, a, tri[prevHalfEdge(t)], n2);
     const int64_t n[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
     ResidualContext c = make(n);
     c.edgeClass = t < 0 || sharpDihedral(n1, n2);
     out.push_back(c);
   }
   for (uint32_t f : g.level.centreFace) {
-    int64_t n[3] = {0, 0, 0};
-    addNormal(tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], n);
+    int64_t n[3];
+    faceAreaVector(pos, tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], n);
     out.push_back(make(n));
   }
   return out;
@@ -399,7 +380,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, const std::vector<int32_t>& re, size_t k,
                          int32_t* r) {
     int32_t q[3];
-    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, q);
+    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, contexts[k].normal, q);
     for (int ax = 0; ax < 3; ++ax) r[ax] = pos[3 * (firstNew + k) + ax] - q[ax];
   };
   std::unique_ptr<GeometryModels> trial(new GeometryModels);
@@ -508,7 +489,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
     const ResidualContext& c = contexts[k];
     const int link = choice[c.edgeClass].link;
     int32_t q[3];
-    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, mixed, residuals, q);
+    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, mixed, residuals, c.normal, q);
     int32_t coded[3] = {0, 0, 0};  // activity() reads the values not decoded yet, unused
     for (int role : {1, 2, 0})
       if (!models.residual[role][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
