@@ -113,6 +113,11 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   out->splitEdge.resize(halfEdges);
   int32_t* splitEdge = out->splitEdge.data();
   size_t edgeVertices = 0;
+  // Whether some half-edge's twin is itself or has another twin (only a corrupt base mesh or
+  // what the refinement makes of it): then the fine edges across coarse edges are linked in
+  // a pass of their own after the sub-faces, as the reference order defines, rather than
+  // face by face (equivalent when the twins pair up).
+  bool notPaired = false;
   for (size_t f = 0; f < halfEdges; f += 3) {
     // mid of this face's half-edges visited so far: no later visit in the face changes them
     // (a decision writes its own half-edge and its twin, which is not visited yet), and
@@ -122,6 +127,7 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     for (int i = 0; i < 3; ++i) {
       const int32_t h = static_cast<int32_t>(f) + i;
       const int32_t t = ctwin[h];
+      notPaired |= (t >= 0) & ((t == h) | (ctwin[t >= 0 ? t : h] != h));
       if (t >= 0 && t < h) {
         mid[h] = visitedMid[i] = mid[t];  // decided when the edge was first visited
         continue;
@@ -254,8 +260,24 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
         link(s1 + 2, s2 + 1);
       }
     }
+    if (notPaired) continue;
+    // Across the face's edges whose twin was emitted before: from the twin t (the lower
+    // half-edge), its part 0 meets this edge's part 0 (unsplit) or part 1, its part 1 this part 0.
+    for (int i = 0; i < 3; ++i) {
+      const int32_t h = static_cast<int32_t>(f) + i;
+      const int32_t t = ctwin[h];
+      if (t < 0 || t >= h) continue;
+      const int32_t a0 = along[2 * t], a1 = along[2 * t + 1], b0 = al[2 * i], b1 = al[2 * i + 1];
+      if (mid[t] < 0) {
+        if (a0 >= 0 && b0 >= 0) link(a0, b0);
+      } else {
+        if (a0 >= 0 && b1 >= 0) link(a0, b1);
+        if (a1 >= 0 && b0 >= 0) link(a1, b0);
+      }
+    }
   }
-  for (size_t h = 0; h < halfEdges; ++h) {
+  // With unpaired twins, the reference order: a pass of its own, from each lower half-edge.
+  for (size_t h = 0; h < halfEdges && notPaired; ++h) {
     const int32_t t = topo.twin[h];
     if (t < static_cast<int32_t>(h)) continue;  // boundary, or done from the twin
     const int32_t a0 = along[2 * h], a1 = along[2 * h + 1], b0 = along[2 * t], b1 = along[2 * t + 1];
