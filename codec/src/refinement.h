@@ -360,14 +360,15 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   int32_t* vertexEdge = fine.vertexEdge.data();
   const uint32_t* ftri = out->triangles.data();
   const int32_t* ftwin = twin.data();
-  for (size_t e = 0; e < fineHalfEdges; ++e) {
+  // The lowest-numbered half-edge: stored by every half-edge, from the last to the first
+  // (no load, no branch); then the highest-numbered boundary one where there is one.
+  for (size_t e = fineHalfEdges; e-- > 0;) {
     const uint32_t v = ftri[e];
     ++valence[v];
-    // A select, not a branch (the first half-edge of each vertex is hard to predict): the
-    // boundary half-edge, or the first one.
-    const int32_t current = vertexEdge[v];
-    vertexEdge[v] = (ftwin[e] | current) < 0 ? static_cast<int32_t>(e) : current;
+    vertexEdge[v] = static_cast<int32_t>(e);
   }
+  for (size_t e = 0; e < fineHalfEdges; ++e)
+    if (ftwin[e] < 0) vertexEdge[ftri[e]] = static_cast<int32_t>(e);
   return true;
 }
 
