@@ -11,13 +11,15 @@ constexpr size_t kSearchSample = 256;  // vertices the encoder's predictor choic
 
 inline int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+// Bits needed to write v: 0 for 0, else the position of its highest set bit plus one.
 inline int bitLength(uint64_t v) {
+#if defined(__GNUC__) || defined(__clang__)
+  return v == 0 ? 0 : 64 - __builtin_clzll(v);
+#else
   int n = 0;
-  while (v) {
-    ++n;
-    v >>= 1;
-  }
+  for (; v; v >>= 1) ++n;
   return n;
+#endif
 }
 
 // Apex of the face across edge e (a half-edge of some face), or -1 on a boundary.
@@ -39,8 +41,7 @@ int decodeTernary(RangeDecoder& rc, BitModel* m) {
 // 2^bits, so that the products made with them stay inside 64 bits.
 void scaleBelow(int64_t* n, int bits) {
   const int64_t big = std::max({std::llabs(n[0]), std::llabs(n[1]), std::llabs(n[2])});
-  int shift = 0;
-  while ((big >> shift) >= (int64_t{1} << bits)) ++shift;
+  const int shift = std::max(0, bitLength(static_cast<uint64_t>(big)) - bits);
   for (int ax = 0; ax < 3; ++ax) n[ax] = n[ax] >= 0 ? n[ax] >> shift : -((-n[ax]) >> shift);
 }
 
@@ -56,35 +57,46 @@ void faceAreaVector(const std::vector<int32_t>& pos, uint32_t a, uint32_t b, uin
   n[2] = u[0] * w[1] - u[1] * w[0];
 }
 
+// Twice the area vector of every coarse face, 3 per face. (It does not depend on which
+// corner the face is read from: the cross product of two edges from any corner is the same
+// integer vector.)
+std::vector<int64_t> coarseFaceAreas(const LevelGeometry& g, const std::vector<int32_t>& pos) {
+  const std::vector<uint32_t>& tri = g.coarse;
+  std::vector<int64_t> areas(tri.size());
+  for (size_t f = 0; f < tri.size(); f += 3) faceAreaVector(pos, tri[f], tri[f + 1], tri[f + 2], &areas[f]);
+  return areas;
+}
+
 // Normal of every coarse vertex for the Hermite stencil: the sum of the area vectors of its
 // faces (each shifted right by 2 * bits - 34 when bits > 17, so that sums over any valence
 // stay in 64 bits), scaled below 2^15.
-std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int32_t>& pos) {
+std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int64_t>& areas) {
   const std::vector<uint32_t>& tri = g.coarse;
   const int shift = std::max(0, 2 * g.bits - 34);
   std::vector<int64_t> n(3 * static_cast<size_t>(g.coarseTopo.vertexEdge.size()), 0);
   for (size_t f = 0; f < tri.size(); f += 3) {
-    const uint32_t a = tri[f], b = tri[f + 1], c = tri[f + 2];
     int64_t fn[3];
-    faceAreaVector(pos, a, b, c, fn);
-    for (int ax = 0; ax < 3; ++ax) fn[ax] = fn[ax] >= 0 ? fn[ax] >> shift : -((-fn[ax]) >> shift);
-    for (uint32_t v : {a, b, c})
-      for (int ax = 0; ax < 3; ++ax) n[3 * v + ax] += fn[ax];
+    for (int ax = 0; ax < 3; ++ax) fn[ax] = areas[f + ax] >= 0 ? areas[f + ax] >> shift : -((-areas[f + ax]) >> shift);
+    for (size_t i = f; i < f + 3; ++i)
+      for (int ax = 0; ax < 3; ++ax) n[3 * tri[i] + ax] += fn[ax];
   }
   for (size_t v = 0; v < n.size(); v += 3) scaleBelow(&n[v], 15);
   return n;
 }
 
-// Coarse-mesh prediction of every new vertex, 3 per vertex in new-vertex order. Edge
-// vertices: the midpoint, the butterfly or the Hermite midpoint of their edge; centres: the
-// centroid of their face.
-void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, int stencil, std::vector<int32_t>* out) {
+// Coarse-mesh prediction of every new vertex, 3 per vertex in new-vertex order, each with
+// the stencil of its edge class (classStencil[edgeClass]). Edge vertices: the midpoint, the
+// butterfly or the Hermite midpoint of their edge; centres: the centroid of their face.
+void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, const std::vector<int64_t>& areas,
+                       const std::vector<ResidualContext>& contexts, const int* classStencil, std::vector<int32_t>* out) {
   const std::vector<uint32_t>& tri = g.coarse;
   const std::vector<int32_t>& splitEdge = g.level.splitEdge;
   out->resize((splitEdge.size() + g.level.centreFace.size()) * 3);
   std::vector<int64_t> normals;
-  if (stencil == kHermite) normals = vertexNormals(g, pos);
+  for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
+    if (classStencil[cl] == kHermite && normals.empty()) normals = vertexNormals(g, areas);
   for (size_t k = 0; k < splitEdge.size(); ++k) {
+    const int stencil = classStencil[contexts[k].edgeClass];
     const int32_t h = splitEdge[k];
     const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
     int32_t* p = &(*out)[3 * k];
@@ -289,16 +301,6 @@ LevelChoice readChoice(RangeDecoder& rc, GeometryModels& m, int cl) {
   return ch;
 }
 
-// The coarse prediction of every new vertex under its class's stencil.
-void mixedPredictions(const std::vector<ResidualContext>& contexts, const LevelChoice* choice,
-                      const std::vector<int32_t>* coarse, std::vector<int32_t>* out) {
-  out->resize(3 * contexts.size());
-  for (size_t k = 0; k < contexts.size(); ++k) {
-    const std::vector<int32_t>& from = coarse[choice[contexts[k].edgeClass].stencil];
-    for (int ax = 0; ax < 3; ++ax) (*out)[3 * k + ax] = from[3 * k + ax];
-  }
-}
-
 // Codes the residual r (by axis) of one vertex: the along-surface values, then the
 // normal-most one, each with the models of its role and activity.
 void encodeResidual(RangeEncoder& rc, GeometryModels& models, const ResidualContext& c, int link, const int32_t* r) {
@@ -308,20 +310,19 @@ void encodeResidual(RangeEncoder& rc, GeometryModels& models, const ResidualCont
     models.residual[role][activity(role, coded[1], coded[2])].encode(rc, static_cast<int32_t>(coded[role]));
 }
 
-// True if faces of area vectors n1 and n2 meet at more than about 37 degrees (the cosine
-// of their normals below 4/5), or one of them is degenerate.
-bool sharpDihedral(const int64_t* n1, const int64_t* n2) {
-  int64_t u[3] = {n1[0], n1[1], n1[2]}, v[3] = {n2[0], n2[1], n2[2]};
-  scaleBelow(u, 13);
-  scaleBelow(v, 13);
+// True if faces of area vectors u and v (each scaled below 2^13, so that the products below
+// stay in 64 bits) meet at more than about 37 degrees (the cosine of their normals below
+// 4/5), or one of them is degenerate.
+bool sharpDihedral(const int64_t* u, const int64_t* v) {
   const int64_t uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
   const int64_t uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
   if (uu == 0 || vv == 0) return true;
   return uv <= 0 || 25 * uv * uv < 16 * uu * vv;
 }
 
-std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int32_t>& pos) {
-  const std::vector<uint32_t>& tri = g.coarse;
+std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int64_t>& areas) {
+  std::vector<int64_t> small(areas);  // each face's area vector scaled below 2^13
+  for (size_t f = 0; f < small.size(); f += 3) scaleBelow(&small[f], 13);
   std::vector<ResidualContext> out;
   out.reserve(g.level.splitEdge.size() + g.level.centreFace.size());
   auto make = [&](const int64_t* n) {
@@ -340,21 +341,17 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
     return rc;
   };
   for (int32_t h : g.level.splitEdge) {
-    const uint32_t a = tri[h], b = tri[nextHalfEdge(h)];
-    int64_t n1[3], n2[3] = {0, 0, 0};
-    faceAreaVector(pos, a, b, tri[prevHalfEdge(h)], n1);
+    // The edge's normal n: the area vectors of its one or two faces.
+    const size_t f1 = 3 * static_cast<size_t>(h / 3);
     const int32_t t = g.coarseTopo.twin[h];
-    if (t >= 0) faceAreaVector(pos, b, a, tri[prevHalfEdge(t)], n2);
-    const int64_t n[3] = {n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]};
+    int64_t n[3] = {areas[f1], areas[f1 + 1], areas[f1 + 2]};
+    if (t >= 0)
+      for (int ax = 0; ax < 3; ++ax) n[ax] += areas[3 * static_cast<size_t>(t / 3) + ax];
     ResidualContext c = make(n);
-    c.edgeClass = t < 0 || sharpDihedral(n1, n2);
+    c.edgeClass = t < 0 || sharpDihedral(&small[f1], &small[3 * static_cast<size_t>(t / 3)]);
     out.push_back(c);
   }
-  for (uint32_t f : g.level.centreFace) {
-    int64_t n[3];
-    faceAreaVector(pos, tri[3 * f], tri[3 * f + 1], tri[3 * f + 2], n);
-    out.push_back(make(n));
-  }
+  for (uint32_t f : g.level.centreFace) out.push_back(make(&areas[3 * static_cast<size_t>(f)]));
   return out;
 }
 
@@ -365,11 +362,13 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   const GeometryModels plainStart = models;
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
-  const std::vector<ResidualContext> contexts = residualContexts(g, pos);
+  const std::vector<int64_t> areas = coarseFaceAreas(g, pos);
+  const std::vector<ResidualContext> contexts = residualContexts(g, areas);
   std::vector<int32_t> coarse[kStencilCount], residuals[kStencilCount];
   const int stencils = midpointOnly ? 1 : kStencilCount;
   for (int st = 0; st < stencils; ++st) {
-    coarsePredictions(g, pos, st, &coarse[st]);
+    const int uniform[GeometryModels::kEdgeClasses] = {st, st};
+    coarsePredictions(g, pos, areas, contexts, uniform, &coarse[st]);
     residuals[st].resize(3 * count);
     for (size_t i = 0; i < 3 * count; ++i) residuals[st][i] = pos[3 * firstNew + i] - coarse[st][i];
   }
@@ -435,8 +434,9 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     RangeEncoder rc(out);
     for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
       if (classCount[cl] != 0) writeChoice(rc, m, cl, ch[cl]);
-    std::vector<int32_t> mixed, mixedResiduals(3 * count);
-    mixedPredictions(contexts, ch, coarse, &mixed);
+    // The coarse predictions under each class's stencil, copied from the search's arrays.
+    std::vector<int32_t> mixed(3 * count), mixedResiduals(3 * count);
+    for (size_t i = 0; i < 3 * count; ++i) mixed[i] = coarse[ch[contexts[i / 3].edgeClass].stencil][i];
     for (size_t i = 0; i < 3 * count; ++i) mixedResiduals[i] = pos[3 * firstNew + i] - mixed[i];
     for (size_t k = 0; k < count; ++k) {
       const LevelChoice& c = ch[contexts[k].edgeClass];
@@ -469,20 +469,16 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
                          std::vector<int32_t>* pos) {
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos->size() / 3);
-  const std::vector<ResidualContext> contexts = residualContexts(g, *pos);
+  const std::vector<int64_t> areas = coarseFaceAreas(g, *pos);
+  const std::vector<ResidualContext> contexts = residualContexts(g, areas);
   LevelChoice choice[GeometryModels::kEdgeClasses];
-  std::vector<int32_t> coarse[kStencilCount];
-  {
-    bool present[GeometryModels::kEdgeClasses] = {};
-    for (const ResidualContext& c : contexts) present[c.edgeClass] = true;
-    for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
-      if (present[cl]) {
-        choice[cl] = readChoice(rc, models, cl);
-        if (coarse[choice[cl].stencil].empty()) coarsePredictions(g, *pos, choice[cl].stencil, &coarse[choice[cl].stencil]);
-      }
-  }
+  bool present[GeometryModels::kEdgeClasses] = {};
+  for (const ResidualContext& c : contexts) present[c.edgeClass] = true;
+  for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
+    if (present[cl]) choice[cl] = readChoice(rc, models, cl);
+  const int classStencil[GeometryModels::kEdgeClasses] = {choice[0].stencil, choice[1].stencil};
   std::vector<int32_t> mixed, residuals(3 * count);
-  mixedPredictions(contexts, choice, coarse, &mixed);
+  coarsePredictions(g, *pos, areas, contexts, classStencil, &mixed);
   const int64_t maxq = (int64_t{1} << g.bits) - 1;
   pos->resize(pos->size() + 3 * count);
   for (size_t k = 0; k < count; ++k) {
