@@ -174,7 +174,11 @@ struct UIntModel {
   BitModel length[kMaxLength];
   BitModel high[kMaxLength][3];  // [length][first bit / second bit given first]
 
-  void encode(RangeEncoder& rc, uint32_t value);
+  void encode(RangeEncoder& rc, uint32_t value) { binarise(rc, value); }
+  // The decisions of `value`, given to coder.encode(model, bit) and coder.encodeRaw(bit):
+  // a RangeEncoder, or a BitCost to estimate the size without coding.
+  template <class Coder>
+  void binarise(Coder& coder, uint32_t value);
   // Returns false when the decoded value exceeds 2^32 - 1 (corrupt data). Inline (below):
   // the geometry decoder calls it for every coordinate.
   inline bool decode(RangeDecoder& rc, uint32_t* value);
@@ -186,9 +190,53 @@ struct SIntModel {
   BitModel sign;
   UIntModel magnitude;
 
-  void encode(RangeEncoder& rc, int32_t value);
+  void encode(RangeEncoder& rc, int32_t value) { binarise(rc, value); }
+  template <class Coder>
+  void binarise(Coder& coder, int32_t value);
   inline bool decode(RangeDecoder& rc, int32_t* value);
 };
+
+// What coding a sequence of decisions would cost, in 1/256 bit, the models adapting as in
+// a RangeEncoder: the encoder's estimate for choosing between codings (give it copies of
+// the models), without producing bytes.
+class BitCost {
+ public:
+  void encode(BitModel& m, int bit) {
+    total += table()[(bit ? 65536 - m.p0 : m.p0) >> 6];
+    m.update(bit);
+  }
+  void encodeRaw(int) { total += 256; }
+  uint64_t total = 0;
+
+ private:
+  static const uint16_t* table();  // -256 log2(p / 1024) for p in 1/1024
+};
+
+template <class Coder>
+void UIntModel::binarise(Coder& coder, uint32_t value) {
+  const uint64_t v = static_cast<uint64_t>(value) + 1;
+  int n = 0;
+  while ((v >> (n + 1)) != 0) ++n;  // n = floor(log2(v)); v has n bits below its leading one
+  for (int i = 0; i < n; ++i) coder.encode(length[i], 1);
+  if (n < kMaxLength - 1) coder.encode(length[n], 0);
+  if (n == 0) return;
+  const int b1 = static_cast<int>((v >> (n - 1)) & 1);
+  coder.encode(high[n][0], b1);
+  if (n == 1) return;
+  const int b2 = static_cast<int>((v >> (n - 2)) & 1);
+  coder.encode(high[n][1 + b1], b2);
+  for (int i = n - 3; i >= 0; --i) coder.encodeRaw(static_cast<int>((v >> i) & 1));
+}
+
+template <class Coder>
+void SIntModel::binarise(Coder& coder, int32_t value) {
+  coder.encode(zero, value == 0);
+  if (value == 0) return;
+  coder.encode(sign, value < 0);
+  const uint32_t mag = value < 0 ? static_cast<uint32_t>(-static_cast<int64_t>(value))
+                                 : static_cast<uint32_t>(value);
+  magnitude.binarise(coder, mag - 1);
+}
 
 bool UIntModel::decode(RangeDecoder& rc, uint32_t* value) {
   int n = 0;

@@ -37,12 +37,19 @@ int decodeTernary(RangeDecoder& rc, BitModel* m) {
   return rc.decode(m[0]) ? 1 + rc.decode(m[1]) : 0;
 }
 
+// v / 2^s rounded towards zero (a shift of the magnitude), without a branch.
+inline int64_t shiftTowardsZero(int64_t v, int s) {
+  const uint64_t magnitude = v < 0 ? 0 - static_cast<uint64_t>(v) : static_cast<uint64_t>(v);
+  const int64_t r = static_cast<int64_t>(magnitude >> s);
+  return v < 0 ? -r : r;
+}
+
 // Components of n shifted right (rounding towards zero) until the largest is below
 // 2^bits, so that the products made with them stay inside 64 bits.
-void scaleBelow(int64_t* n, int bits) {
-  const int64_t big = std::max({std::llabs(n[0]), std::llabs(n[1]), std::llabs(n[2])});
-  const int shift = std::max(0, bitLength(static_cast<uint64_t>(big)) - bits);
-  for (int ax = 0; ax < 3; ++ax) n[ax] = n[ax] >= 0 ? n[ax] >> shift : -((-n[ax]) >> shift);
+inline void scaleBelow(int64_t* n, int bits) {
+  const uint64_t big = std::max({std::llabs(n[0]), std::llabs(n[1]), std::llabs(n[2])});
+  const int shift = std::max(0, bitLength(big) - bits);
+  for (int ax = 0; ax < 3; ++ax) n[ax] = shiftTowardsZero(n[ax], shift);
 }
 
 // Twice the area vector of face (a, b, c): (b - a) x (c - a).
@@ -76,7 +83,7 @@ std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int
   std::vector<int64_t> n(3 * static_cast<size_t>(g.coarseTopo.vertexEdge.size()), 0);
   for (size_t f = 0; f < tri.size(); f += 3) {
     int64_t fn[3];
-    for (int ax = 0; ax < 3; ++ax) fn[ax] = areas[f + ax] >= 0 ? areas[f + ax] >> shift : -((-areas[f + ax]) >> shift);
+    for (int ax = 0; ax < 3; ++ax) fn[ax] = shiftTowardsZero(areas[f + ax], shift);
     for (size_t i = f; i < f + 3; ++i)
       for (int ax = 0; ax < 3; ++ax) n[3 * tri[i] + ax] += fn[ax];
   }
@@ -302,12 +309,14 @@ LevelChoice readChoice(RangeDecoder& rc, GeometryModels& m, int cl) {
 }
 
 // Codes the residual r (by axis) of one vertex: the along-surface values, then the
-// normal-most one, each with the models of its role and activity.
-void encodeResidual(RangeEncoder& rc, GeometryModels& models, const ResidualContext& c, int link, const int32_t* r) {
+// normal-most one, each with the models of its role and activity. Coder: a RangeEncoder, or
+// a BitCost for the encoder's estimates.
+template <class Coder>
+void encodeResidual(Coder& coder, GeometryModels& models, const ResidualContext& c, int link, const int32_t* r) {
   int64_t coded[3];
   codedResidual(c, link, r, coded);
   for (int role : {1, 2, 0})
-    models.residual[role][activity(role, coded[1], coded[2])].encode(rc, static_cast<int32_t>(coded[role]));
+    models.residual[role][activity(role, coded[1], coded[2])].binarise(coder, static_cast<int32_t>(coded[role]));
 }
 
 // True if faces of area vectors u and v (each scaled below 2^13, so that the products below
@@ -372,32 +381,29 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     residuals[st].resize(3 * count);
     for (size_t i = 0; i < 3 * count; ++i) residuals[st][i] = pos[3 * firstNew + i] - coarse[st][i];
   }
-  // Each class's choice is judged by coding a regular sample of about kSearchSample of its
-  // vertices with a copy of the models as they stand, keeping the one that gives the fewest
-  // bytes: first stencil, rule and correction (with a middle link), then the link. (The
-  // neighbour correction is judged with the neighbours' residuals of the same stencil.)
+  // Each class's choice is judged by the cost of coding a regular sample of about
+  // kSearchSample of its vertices with a copy of the models as they stand (BitCost: the
+  // models adapt as in the real coding), keeping the cheapest: first
+  // stencil, rule and correction (with a middle link), then the link. (The neighbour
+  // correction is judged with the neighbours' residuals of the same stencil.)
   auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, const std::vector<int32_t>& re, size_t k,
                          int32_t* r) {
     int32_t q[3];
     predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, contexts[k].normal, q);
     for (int ax = 0; ax < 3; ++ax) r[ax] = pos[3 * (firstNew + k) + ax] - q[ax];
   };
-  std::unique_ptr<GeometryModels> trial(new GeometryModels);
-  std::vector<uint8_t> scratch;
   std::vector<size_t> members;
-  // Bytes of the trial coding, or SIZE_MAX as soon as it passes `bound` bytes.
-  auto trialBytes = [&](const LevelChoice& ch, size_t bound) {
+  std::unique_ptr<GeometryModels> trial(new GeometryModels);
+  // Cost of the sample under `ch`, or UINT64_MAX as soon as it passes `bound`.
+  auto trialCost = [&](const LevelChoice& ch, uint64_t bound) {
     *trial = models;
-    scratch.clear();
-    RangeEncoder trc(&scratch);
-    for (size_t i = 0; i < members.size(); ++i) {
+    BitCost cost;
+    for (size_t i = 0; i < members.size() && cost.total <= bound; ++i) {
       int32_t r[3];
       residualsOf(ch, coarse[ch.stencil], residuals[ch.stencil], members[i], r);
-      encodeResidual(trc, *trial, contexts[members[i]], ch.link, r);
-      if (scratch.size() > bound) return SIZE_MAX;
+      encodeResidual(cost, *trial, contexts[members[i]], ch.link, r);
     }
-    trc.finish();
-    return scratch.size();
+    return cost.total <= bound ? cost.total : UINT64_MAX;
   };
   LevelChoice choice[GeometryModels::kEdgeClasses];
   size_t classCount[GeometryModels::kEdgeClasses] = {};
@@ -412,14 +418,14 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     // One parameter at a time, the others at their best so far (a full search over the 108
     // combinations finds streams under 0.1 % smaller, at several times the cost).
     best.link = 2;
-    size_t bestBytes = trialBytes(best, SIZE_MAX);
+    uint64_t bestCost = trialCost(best, UINT64_MAX);
     auto tryEach = [&](int LevelChoice::*field, int values) {
       LevelChoice ch = best;
       for (int v = 0; v < values; ++v) {
         if (v == best.*field) continue;
         ch.*field = v;
-        const size_t bytes = trialBytes(ch, bestBytes);
-        if (bytes < bestBytes) bestBytes = bytes, best = ch;
+        const uint64_t c = trialCost(ch, bestCost);
+        if (c < bestCost) bestCost = c, best = ch;
       }
     };
     tryEach(&LevelChoice::stencil, kStencilCount);
@@ -457,9 +463,10 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
                                                       choice[cl].correction != 0 || choice[cl].link != 0));
   if (nonPlain && count <= 2 * kSearchSample) {
     *trial = plainStart;
-    codeLevel(plain, *trial, &scratch);
-    if (scratch.size() <= out->size()) {
-      out->swap(scratch);
+    std::vector<uint8_t> bytes;
+    codeLevel(plain, *trial, &bytes);
+    if (bytes.size() <= out->size()) {
+      out->swap(bytes);
       models = *trial;
     }
   }

@@ -1,5 +1,8 @@
 #include "entropy.h"
 
+#include <array>
+#include <cmath>
+
 namespace wavemesh {
 
 void RangeEncoder::shiftLow() {
@@ -30,28 +33,14 @@ RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size
   for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | nextByte();
 }
 
-void UIntModel::encode(RangeEncoder& rc, uint32_t value) {
-  const uint64_t v = static_cast<uint64_t>(value) + 1;
-  int n = 0;
-  while ((v >> (n + 1)) != 0) ++n;  // n = floor(log2(v)); v has n bits below its leading one
-  for (int i = 0; i < n; ++i) rc.encode(length[i], 1);
-  if (n < kMaxLength - 1) rc.encode(length[n], 0);
-  if (n == 0) return;
-  const int b1 = static_cast<int>((v >> (n - 1)) & 1);
-  rc.encode(high[n][0], b1);
-  if (n == 1) return;
-  const int b2 = static_cast<int>((v >> (n - 2)) & 1);
-  rc.encode(high[n][1 + b1], b2);
-  for (int i = n - 3; i >= 0; --i) rc.encodeRaw(static_cast<int>((v >> i) & 1));
-}
-
-void SIntModel::encode(RangeEncoder& rc, int32_t value) {
-  rc.encode(zero, value == 0);
-  if (value == 0) return;
-  rc.encode(sign, value < 0);
-  const uint32_t mag = value < 0 ? static_cast<uint32_t>(-static_cast<int64_t>(value))
-                                 : static_cast<uint32_t>(value);
-  magnitude.encode(rc, mag - 1);
+const uint16_t* BitCost::table() {
+  static const std::array<uint16_t, 1025> costs = [] {
+    std::array<uint16_t, 1025> t{};
+    t[0] = 256 * 12;  // p below 1/1024: cost as 1/4096
+    for (int p = 1; p <= 1024; ++p) t[p] = static_cast<uint16_t>(std::lround(-256.0 * std::log2(p / 1024.0)));
+    return t;
+  }();
+  return costs.data();
 }
 
 }  // namespace wavemesh
