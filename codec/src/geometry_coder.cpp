@@ -411,7 +411,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl) {
     if (midpointOnly || classCount[cl] == 0) continue;
     members.clear();
-    const size_t stride = std::max<size_t>(1, classCount[cl] / kSearchSample);
+    const size_t stride = (classCount[cl] + kSearchSample - 1) / kSearchSample;
     for (size_t k = 0, seen = 0; k < count; ++k)
       if (contexts[k].edgeClass == cl && seen++ % stride == 0) members.push_back(k);
     LevelChoice& best = choice[cl];
@@ -431,7 +431,21 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     tryEach(&LevelChoice::stencil, kStencilCount);
     tryEach(&LevelChoice::rule, kFineRuleCount);
     tryEach(&LevelChoice::correction, kCorrectionCount);
-    tryEach(&LevelChoice::link, kLinkCount);
+    // The link changes only the normal-most values, coded with models of their own: the
+    // links are compared on those alone, from the sample's residuals under the best so far.
+    std::vector<int32_t> r(3 * members.size());
+    for (size_t i = 0; i < members.size(); ++i) residualsOf(best, coarse[best.stencil], residuals[best.stencil], members[i], &r[3 * i]);
+    uint64_t bestLinkCost = UINT64_MAX;
+    for (int link = 0; link < kLinkCount; ++link) {
+      *trial = models;
+      BitCost cost;
+      for (size_t i = 0; i < members.size() && cost.total < bestLinkCost; ++i) {
+        int64_t coded[3];
+        codedResidual(contexts[members[i]], link, &r[3 * i], coded);
+        trial->residual[0][activity(0, coded[1], coded[2])].binarise(cost, static_cast<int32_t>(coded[0]));
+      }
+      if (cost.total < bestLinkCost) bestLinkCost = cost.total, best.link = link;
+    }
   }
 
   // The level coded with the given choices into out, updating m.
@@ -453,7 +467,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     rc.finish();
   };
   codeLevel(choice, models, out);
-  // On a small level the sample was the whole level, but the choice bits and the
+  // On a small level the sample was all or half of it, and the choice bits and the
   // correction's mixed residuals were not counted: code it also with the plain midpoint and
   // keep that if it is not larger, so that the better predictors never cost bytes.
   const LevelChoice plain[GeometryModels::kEdgeClasses];
