@@ -388,11 +388,11 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     residuals[st].resize(3 * count);
     for (size_t i = 0; i < 3 * count; ++i) residuals[st][i] = pos[3 * firstNew + i] - coarse[st][i];
   }
-  // Each class's choice is judged by the cost of coding a regular sample of about
+  // Each class's choice is judged by the cost of coding a regular sample of at most
   // kSearchSample of its vertices with a copy of the models as they stand (BitCost: the
-  // models adapt as in the real coding), keeping the cheapest: first
-  // stencil, rule and correction (with a middle link), then the link. (The neighbour
-  // correction is judged with the neighbours' residuals of the same stencil.)
+  // models adapt as in the real coding), keeping the cheapest: first stencil, rule and
+  // correction (with a middle link), then the link. (The neighbour correction is judged
+  // with the neighbours' residuals of the same stencil.)
   auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, const std::vector<int32_t>& re, size_t k,
                          int32_t* r) {
     int32_t q[3];
@@ -461,9 +461,10 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     RangeEncoder rc(out);
     for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
       if (classCount[cl] != 0) writeChoice(rc, m, cl, ch[cl]);
-    // The coarse predictions under each class's stencil, copied from the search's arrays.
-    std::vector<int32_t> mixed(3 * count), mixedResiduals(3 * count);
-    for (size_t i = 0; i < 3 * count; ++i) mixed[i] = coarse[ch[contexts[i / 3].edgeClass].stencil][i];
+    // The coarse predictions under each class's stencil, as the decoder makes them.
+    const int classStencil[GeometryModels::kEdgeClasses] = {ch[0].stencil, ch[1].stencil};
+    std::vector<int32_t> mixed, mixedResiduals(3 * count);
+    coarsePredictions(g, pos, areas, contexts, classStencil, &mixed);
     for (size_t i = 0; i < 3 * count; ++i) mixedResiduals[i] = pos[3 * firstNew + i] - mixed[i];
     for (size_t k = 0; k < count; ++k) {
       const LevelChoice& c = ch[contexts[k].edgeClass];
@@ -505,15 +506,15 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
     if (present[cl]) choice[cl] = readChoice(rc, models, cl);
   const int classStencil[GeometryModels::kEdgeClasses] = {choice[0].stencil, choice[1].stencil};
-  std::vector<int32_t> mixed, residuals(3 * count);
-  coarsePredictions(g, *pos, areas, contexts, classStencil, &mixed);
+  std::vector<int32_t> coarse, residuals(3 * count);
+  coarsePredictions(g, *pos, areas, contexts, classStencil, &coarse);
   const int64_t maxq = (int64_t{1} << g.bits) - 1;
   pos->resize(pos->size() + 3 * count);
   for (size_t k = 0; k < count; ++k) {
     const ResidualContext& c = contexts[k];
     const int link = choice[c.edgeClass].link;
     int32_t q[3];
-    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, mixed, residuals, c.normal, q);
+    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, residuals, c.normal, q);
     int32_t coded[3] = {0, 0, 0};  // activity() reads the values not decoded yet, unused
     for (int role : {1, 2, 0})
       if (!models.residual[role][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
@@ -525,7 +526,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
       if (x < 0 || x > maxq) return false;
       v[c.order[role]] = static_cast<int32_t>(x);
     }
-    for (int ax = 0; ax < 3; ++ax) residuals[3 * k + ax] = v[ax] - mixed[3 * k + ax];
+    for (int ax = 0; ax < 3; ++ax) residuals[3 * k + ax] = v[ax] - coarse[3 * k + ax];
   }
   return true;
 }

@@ -68,8 +68,9 @@ struct LevelGeometry {
   int bits;
 };
 
-// How the residual of a new vertex is coded: each model sees residuals of one role: across the surface (the normal-most axis, where the coarse faces' normal n is
-// largest) or along it (the other two). The two along-surface residuals are coded first;
+// How the residual of a new vertex is coded. Each model sees residuals of one role: across
+// the surface (the normal-most axis, where the coarse faces' normal n is largest) or along
+// it (the other two). The two along-surface residuals are coded first;
 // the normal-most one is then predicted from them so that the residual vector lies in the
 // coarse tangent plane, r_a = -(n_b r_b + n_c r_c) / n_a, scaled by the level's link, and the
 // difference is coded with the sign of n_a, so that "outwards" is one sign everywhere.
