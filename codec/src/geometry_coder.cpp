@@ -329,8 +329,7 @@ bool sharpDihedral(const int64_t* u, const int64_t* v) {
   return uv <= 0 || 25 * uv * uv < 16 * uu * vv;
 }
 
-std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int32_t>& pos,
-                                              const std::vector<int64_t>& areas) {
+std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int64_t>& areas) {
   std::vector<int64_t> small(areas);  // each face's area vector scaled below 2^13
   for (size_t f = 0; f < small.size(); f += 3) scaleBelow(&small[f], 13);
   std::vector<ResidualContext> out;
@@ -358,12 +357,6 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
     if (t >= 0)
       for (int ax = 0; ax < 3; ++ax) n[ax] += areas[3 * static_cast<size_t>(t / 3) + ax];
     ResidualContext c = make(n);
-    // Of the two along-surface axes, the one the edge runs along more comes first, so that
-    // each of their models sees mostly offsets along the edge or mostly across it.
-    const uint32_t a = g.coarse[h], b = g.coarse[nextHalfEdge(h)];
-    const int64_t d1 = std::llabs(int64_t{pos[3 * b + c.order[1]]} - pos[3 * a + c.order[1]]);
-    const int64_t d2 = std::llabs(int64_t{pos[3 * b + c.order[2]]} - pos[3 * a + c.order[2]]);
-    if (d2 > d1) std::swap(c.order[1], c.order[2]);
     c.edgeClass = t < 0 || sharpDihedral(&small[f1], &small[3 * static_cast<size_t>(t / 3)]);
     out.push_back(c);
   }
@@ -379,7 +372,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
   const std::vector<int64_t> areas = coarseFaceAreas(g, pos);
-  const std::vector<ResidualContext> contexts = residualContexts(g, pos, areas);
+  const std::vector<ResidualContext> contexts = residualContexts(g, areas);
   std::vector<int32_t> coarse[kStencilCount], residuals[kStencilCount];
   const int stencils = midpointOnly ? 1 : kStencilCount;
   for (int st = 0; st < stencils; ++st) {
@@ -499,7 +492,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos->size() / 3);
   const std::vector<int64_t> areas = coarseFaceAreas(g, *pos);
-  const std::vector<ResidualContext> contexts = residualContexts(g, *pos, areas);
+  const std::vector<ResidualContext> contexts = residualContexts(g, areas);
   LevelChoice choice[GeometryModels::kEdgeClasses];
   bool present[GeometryModels::kEdgeClasses] = {};
   for (const ResidualContext& c : contexts) present[c.edgeClass] = true;

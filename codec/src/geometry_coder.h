@@ -77,8 +77,7 @@ struct LevelGeometry {
 struct ResidualContext {
   uint8_t edgeClass;  // 1 (sharp) for an edge on the boundary or whose two coarse faces
                       // meet at more than about 37 degrees, else 0; centres are 0
-  uint8_t order[3];  // normal-most axis a, then the two others: (a + 1) % 3 and (a + 2) % 3,
-                     // swapped for an edge vertex whose edge spans more on the second
+  uint8_t order[3];  // normal-most axis a, then (a + 1) % 3 and (a + 2) % 3
   bool flip;
   int32_t normal[3];  // n scaled below 2^15, by axis
 };
