@@ -7,7 +7,13 @@
 namespace wavemesh {
 namespace {
 
-constexpr size_t kSearchSample = 256;  // vertices the encoder's predictor choice looks at
+constexpr size_t kSearchSample = 256;
+// What the encoder charges, in 1/1024 of a choice's estimated cost, for each of a fine rule
+// and a neighbour correction, which cost decoding time (walks of the fine fan, lookups of
+// the neighbours): either must save about 4 % to be chosen. Measured on the corpus at 12
+// bits: +0.6 % size, and horse decodes 14 % faster (without the charge the fine rules and
+// corrections saved 0.05 % and 0.5 %).
+constexpr uint64_t kDecodeWorkCharge = 40;  // vertices the encoder's predictor choice looks at
 
 inline int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
@@ -416,16 +422,20 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
       if (contexts[k].edgeClass == cl && seen++ % stride == 0) members.push_back(k);
     LevelChoice& best = choice[cl];
     // One parameter at a time, the others at their best so far (a full search over the 108
-    // combinations finds streams under 0.1 % smaller, at several times the cost).
+    // combinations finds streams under 0.1 % smaller, at several times the cost), each cost
+    // charged for the decoding work of its choice.
+    auto rate = [](const LevelChoice& ch) {  // in 1/1024
+      return 1024 + kDecodeWorkCharge * ((ch.rule != kCoarseOnly) + (ch.correction != 0));
+    };
     best.link = 2;
-    uint64_t bestCost = trialCost(best, UINT64_MAX);
+    uint64_t bestCost = trialCost(best, UINT64_MAX) * rate(best) / 1024;
     auto tryEach = [&](int LevelChoice::*field, int values) {
       LevelChoice ch = best;
       for (int v = 0; v < values; ++v) {
         if (v == best.*field) continue;
         ch.*field = v;
-        const uint64_t c = trialCost(ch, bestCost);
-        if (c < bestCost) bestCost = c, best = ch;
+        const uint64_t c = trialCost(ch, bestCost * 1024 / rate(ch));
+        if (c != UINT64_MAX && c * rate(ch) / 1024 < bestCost) bestCost = c * rate(ch) / 1024, best = ch;
       }
     };
     tryEach(&LevelChoice::stencil, kStencilCount);
