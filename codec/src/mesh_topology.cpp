@@ -78,9 +78,9 @@ bool Topology::build(const std::vector<uint32_t>& tris, uint32_t vertexCount, bo
       }
     }
   }
-  bigEdges.clear();
+  bigEdges = EdgeMap();
   for (size_t h = 0; h < halfEdges; ++h)
-    if (valence[tris[h]] > kBigValence && valence[target[h]] > kBigValence) bigEdges.insert(edgeKey(tris[h], target[h]));
+    if (valence[tris[h]] > kBigValence && valence[target[h]] > kBigValence) bigEdges.set(edgeKey(tris[h], target[h]), 1);
   hasBigEdges = true;
   // One outgoing half-edge per vertex: the boundary one if any (the highest-numbered when a
   // broken mesh has several), else the lowest-numbered; when validating, one fan per vertex:
@@ -131,7 +131,7 @@ int32_t Topology::find(uint32_t a, uint32_t b) const {
 bool Topology::adjacent(uint32_t a, uint32_t b) const {
   // The neighbours of the smaller star: the ends of its outgoing half-edges, and at a
   // boundary the far end of its last face.
-  if (hasBigEdges && valence[a] > kBigValence && valence[b] > kBigValence) return bigEdges.count(edgeKey(a, b)) != 0;
+  if (hasBigEdges && valence[a] > kBigValence && valence[b] > kBigValence) return bigEdges.contains(edgeKey(a, b));
   const uint32_t v = valence[a] <= valence[b] ? a : b, w = v == a ? b : a;
   const int32_t first = vertexEdge[v];
   if (first < 0) return false;

@@ -5,17 +5,14 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <unordered_set>
 #include <vector>
+
+#include "edge_map.h"
 
 namespace wavemesh {
 
 inline int32_t nextHalfEdge(int32_t h) { return (h % 3 == 2) ? h - 2 : h + 1; }
 
-// Key of the undirected edge {a, b}, for hash maps of edges.
-inline uint64_t edgeKey(uint32_t a, uint32_t b) {
-  return a < b ? (uint64_t{a} << 32) | b : (uint64_t{b} << 32) | a;
-}
 inline int32_t prevHalfEdge(int32_t h) { return (h % 3 == 0) ? h + 2 : h - 1; }
 
 struct Topology {
@@ -27,7 +24,7 @@ struct Topology {
   // Edges between two vertices of more than kBigValence faces, filled by build(): asking
   // whether two such vertices are adjacent would otherwise walk a huge star every time.
   static constexpr uint32_t kBigValence = 64;
-  std::unordered_set<uint64_t> bigEdges;
+  EdgeMap bigEdges;  // value unused
   bool hasBigEdges = false;
 
   // Builds the adjacency. Returns false on an id out of range and, when `validate`, when the

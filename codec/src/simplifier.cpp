@@ -1,8 +1,8 @@
 #include "simplifier.h"
 
 #include <algorithm>
-#include <unordered_map>
-#include <unordered_set>
+
+#include "edge_map.h"
 
 namespace wavemesh {
 namespace {
@@ -34,7 +34,8 @@ class Simplifier {
     remaining_.assign(topo.valence.begin(), topo.valence.end());
     cover_.assign(faceCount_, -1);
     childFaces_.assign(2 * size_t{n}, -1);
-    pairChild_.reserve(n / 2 + 16);
+    pairChild_ = EdgeMap(n / 2 + 16);
+    buildNeighbours();
   }
 
   void run(SimplifiedLevel* out) {
@@ -59,7 +60,37 @@ class Simplifier {
   uint32_t apex(int32_t h) const { return tri_[prevHalfEdge(h)]; }
   // Half-edge across from h (same edge, other face), -1 on a boundary.
   int32_t across(int32_t h) const { return h < 0 ? -1 : topo_.twin[h]; }
-  bool isFineEdge(uint32_t a, uint32_t b) const { return topo_.adjacent(a, b); }
+  // Whether a and b share a fine edge: a scan of the shorter of their neighbour lists (the
+  // topology's edge set when both are huge stars).
+  bool isFineEdge(uint32_t a, uint32_t b) const {
+    uint32_t v = a, w = b;
+    if (neighbourStart_[a + 1] - neighbourStart_[a] > neighbourStart_[b + 1] - neighbourStart_[b]) v = b, w = a;
+    const uint32_t begin = neighbourStart_[v], end = neighbourStart_[v + 1];
+    if (end - begin > Topology::kBigValence) return topo_.adjacent(a, b);
+    for (uint32_t i = begin; i < end; ++i)
+      if (neighbours_[i] == w) return true;
+    return false;
+  }
+  // The neighbours of every vertex, contiguous: the targets of its outgoing half-edges and,
+  // on a boundary, the origin of its incoming boundary half-edge. isFineEdge is asked for
+  // every candidate child; walking a star for it was ~9 % of the encoder's time.
+  void buildNeighbours() {
+    const std::vector<int32_t>& twin = topo_.twin;
+    neighbourStart_.assign(size_t{n_} + 2, 0);
+    for (size_t h = 0; h < tri_.size(); ++h) {
+      ++neighbourStart_[tri_[h] + 2];
+      if (twin[h] < 0) ++neighbourStart_[to(static_cast<int32_t>(h)) + 2];
+    }
+    for (uint32_t v = 0; v < n_; ++v) neighbourStart_[v + 2] += neighbourStart_[v + 1];
+    neighbours_.resize(neighbourStart_[n_ + 1]);
+    // Filled with neighbourStart_[v + 1] as v's cursor, which ends as v's end.
+    for (size_t h = 0; h < tri_.size(); ++h) {
+      const int32_t e = static_cast<int32_t>(h);
+      neighbours_[neighbourStart_[from(e) + 1]++] = to(e);
+      if (twin[h] < 0) neighbours_[neighbourStart_[to(e) + 1]++] = from(e);
+    }
+    neighbourStart_.pop_back();
+  }
   bool open(int32_t h) const { return h >= 0 && cover_[face(h)] < 0; }
 
   // --- merge validation and application -------------------------------------------------
@@ -83,7 +114,7 @@ class Simplifier {
       const uint32_t rest = topo_.valence[v] - used;
       if (rest != 2 && rest != 3) return false;
     }
-    return pairChild_.find(edgeKey(c.p1, c.p2)) == pairChild_.end() && !isFineEdge(c.p1, c.p2);
+    return !pairChild_.contains(edgeKey(c.p1, c.p2)) && !isFineEdge(c.p1, c.p2);
   }
 
   // Validates and applies a merge of `nf` fine faces into coarse face (cv[0], cv[1], cv[2])
@@ -114,12 +145,12 @@ class Simplifier {
       for (int i = 0; i < 3; ++i)
         if (state_[second[i]] == kChild) return false;
       const uint32_t a = static_cast<uint32_t>(diagonal >> 32), b = static_cast<uint32_t>(diagonal);
-      if (isFineEdge(a, b) || pairChild_.count(diagonal) || diagonals_.count(diagonal)) return false;
+      if (isFineEdge(a, b) || pairChild_.contains(diagonal) || diagonals_.contains(diagonal)) return false;
     }
     for (int i = 0; i < nc; ++i) {
       for (int k = 0; k < 3; ++k)
         if (ch[i].vertex == cv[k] || (second && ch[i].vertex == second[k])) return false;
-      if (ch[i].p1 != kCentre && diagonals_.count(edgeKey(ch[i].p1, ch[i].p2))) return false;
+      if (ch[i].p1 != kCentre && diagonals_.contains(edgeKey(ch[i].p1, ch[i].p2))) return false;
       for (int j = 0; j < i; ++j)
         if (ch[i].vertex == ch[j].vertex || edgeKey(ch[i].p1, ch[i].p2) == edgeKey(ch[j].p1, ch[j].p2)) return false;
       if (!validChild(ch[i], faces, nf)) return false;
@@ -154,7 +185,7 @@ class Simplifier {
       state_[v] = kChild;
       parentA_[v] = ch[i].p1;
       parentB_[v] = ch[i].p2;
-      if (ch[i].p1 != kCentre) pairChild_[edgeKey(ch[i].p1, ch[i].p2)] = v;
+      if (ch[i].p1 != kCentre) pairChild_.set(edgeKey(ch[i].p1, ch[i].p2), v);
     }
     // Look-ahead: every unfinished child among the vertices of the faces just covered must
     // keep a way to finish (the merge may have taken a face, a vertex or an edge it needed).
@@ -193,7 +224,7 @@ class Simplifier {
     if (second) {
       for (int i = 0; i < 3; ++i) c.v[3 + i] = second[i];
       c.diagonal = diagonal;
-      diagonals_.insert(diagonal);
+      diagonals_.set(diagonal, 1);
     }
     c.nt = second ? 2 : 1;
     c.nf = static_cast<uint8_t>(nf);
@@ -678,8 +709,9 @@ class Simplifier {
   std::vector<int32_t> cover_;       // fine face -> coarse face, -1 if uncovered
   std::vector<int32_t> childFaces_;  // per vertex: the (up to 2) coarse faces it is a child of
   std::vector<Coarse> coarse_;
-  std::unordered_map<uint64_t, uint32_t> pairChild_;  // split coarse edge -> its child
-  std::unordered_set<uint64_t> diagonals_;            // coarse edges flipped by the refinement
+  std::vector<uint32_t> neighbourStart_, neighbours_;  // see buildNeighbours()
+  EdgeMap pairChild_;  // split coarse edge -> its child
+  EdgeMap diagonals_;  // coarse edges flipped by the refinement (value unused)
   bool dryRun_ = false;     // merge() only validates
   bool repairing_ = false;  // merge() skips the look-ahead
   std::vector<Gate> regular_, split_, general_;  // 4:1 candidates, other split edges, the rest
