@@ -1,8 +1,10 @@
 // The refinement derives the adjacency of the finer mesh from its own structure instead of
 // searching for it (decoder speed). It must be exactly what a search finds: checked on
 // random refinements (random split, centre, diagonal and flip symbols) of generated meshes.
+// So must the rings of fine neighbours it gathers for the geometry's blend rule.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -32,6 +34,7 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
                                               wavemesh_test::openGrid(12, 9), wavemesh_test::loopSubdividedIcosahedron(2)};
   std::mt19937 rng(20261212);
   int compared = 0;
+  size_t rings = 0;
   for (const wavemesh::Mesh& mesh : meshes) {
     const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
     wavemesh::Topology coarse;
@@ -53,10 +56,33 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
         ASSERT_EQ(refined.topology.twin, searched.twin);
         ASSERT_EQ(refined.topology.valence, searched.valence);
         ASSERT_EQ(refined.topology.vertexEdge, searched.vertexEdge);
+        // The rings of the edge vertices: the vertices they share a fine edge with, read
+        // here from the triangles themselves.
+        std::vector<std::vector<uint32_t>> expected(refined.splitEdge.size());
+        for (size_t f = 0; f < refined.triangles.size(); f += 3)
+          for (int i = 0; i < 3; ++i) {
+            const uint32_t a = refined.triangles[f + i], b = refined.triangles[f + (i + 1) % 3];
+            for (uint32_t u : {a, b}) {
+              const uint32_t v = u == a ? b : a;
+              if (u < vertices || u - vertices >= expected.size()) continue;
+              std::vector<uint32_t>& e = expected[u - vertices];
+              if (std::find(e.begin(), e.end(), v) == e.end()) e.push_back(v);
+            }
+          }
+        ASSERT_EQ(refined.ringSize.size(), expected.size());
+        for (size_t j = 0; j < expected.size(); ++j) {
+          std::vector<uint32_t> ring(refined.ring.begin() + wavemesh::RefinedLevel::kRingSize * j,
+                                     refined.ring.begin() + wavemesh::RefinedLevel::kRingSize * j + refined.ringSize[j]);
+          std::sort(ring.begin(), ring.end());
+          std::sort(expected[j].begin(), expected[j].end());
+          ASSERT_EQ(ring, expected[j]) << "edge vertex " << j;
+          ++rings;
+        }
       }
     }
   }
   EXPECT_GT(compared, 30);  // most random refinements are manifold
+  EXPECT_GT(rings, 1000);
 }
 
 }  // namespace

@@ -7,15 +7,23 @@
 namespace wavemesh {
 namespace {
 
-constexpr size_t kSearchSample = 256;
-// What the encoder charges, in 1/1024 of a choice's estimated cost, for each of a fine rule
-// and a neighbour correction, which cost decoding time (walks of the fine fan, lookups of
-// the neighbours): either must save about 4 % to be chosen. Measured on the corpus at 12
-// bits: +0.6 % size, and horse decodes 14 % faster (without the charge the fine rules and
-// corrections saved 0.05 % and 0.5 %).
-constexpr uint64_t kDecodeWorkCharge = 40;  // vertices the encoder's predictor choice looks at
+constexpr size_t kSearchSample = 256;  // vertices the encoder's predictor choice looks at
+// What the encoder charges, in 1/1024 of a choice's estimated cost, for the decoding time
+// of a fine rule or a neighbour correction. Parallelogram and correction: 40 each (either
+// must save about 4 % to be chosen; measured on the corpus at 12 bits: +0.6 % size, and
+// horse decoded 14 % faster; without the charge they saved 0.05 % and 0.5 %). Blend: 80
+// (with 40 the corpus is 0.8 % smaller, but horse uses it on its two finest levels instead
+// of one and decodes 1.10 times slower than without the rule instead of 1.06 times).
+constexpr uint64_t kDecodeWorkCharge = 40;
+constexpr uint64_t kBlendCharge = 80;
 
-inline int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+// a / b rounded down, for b > 0. Without a branch on the sign of a: the signs of the values
+// divided here are as unpredictable as the data, and a mispredicted branch cost more than
+// the division.
+inline int64_t floorDiv(int64_t a, int64_t b) {
+  const int64_t q = a / b, r = a % b;
+  return q - (r < 0);
+}
 
 // Bits needed to write v: 0 for 0, else the position of its highest set bit plus one.
 inline int bitLength(uint64_t v) {
@@ -131,7 +139,8 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
     if (stencil == kHermite) {
       // The middle of the cubic from a to b whose end tangents are b - a projected onto the
       // tangent planes of a and b: (a + b) / 2 + ((d.nb) nb / |nb|^2 - (d.na) na / |na|^2) / 8,
-      // d = b - a; each projection rounded in 1/16, the sum in units.
+      // d = b - a. Per end, s = (d.n) / |n|^2 is rounded in 2^-20 (one division), each
+      // projection s n / 8 in 1/16, the sum in units.
       const int64_t d[3] = {int64_t{pos[3 * b]} - pos[3 * a], int64_t{pos[3 * b + 1]} - pos[3 * a + 1],
                             int64_t{pos[3 * b + 2]} - pos[3 * a + 2]};
       int64_t e[3] = {0, 0, 0};
@@ -139,9 +148,10 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
         const int64_t* n = &normals[3 * (end ? b : a)];
         const int64_t nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
         if (nn == 0) continue;
-        const int64_t dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+        const int64_t dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];  // |dn| < 2^41
+        const int64_t s = floorDiv(2 * (dn << 20) + nn, 2 * nn);       // |s| < 2^45
         for (int ax = 0; ax < 3; ++ax) {
-          const int64_t term = floorDiv(32 * dn * n[ax] + nn, 2 * nn);
+          const int64_t term = floorDiv(s * n[ax] + (int64_t{1} << 15), int64_t{1} << 16);
           e[ax] += end ? term : -term;
         }
       }
@@ -180,22 +190,19 @@ bool mean(const int64_t* sum, int64_t count, int64_t* out) {
   return true;
 }
 
-// Mean of the known fine neighbours of new vertex m (coarse vertices and new vertices
-// before m). False if there is none.
-bool neighbourCentroid(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t m, int64_t* out) {
-  const std::vector<uint32_t>& tri = g.level.triangles;
-  int64_t sum[3] = {0, 0, 0};
-  int64_t count = 0;
-  auto add = [&](uint32_t v) {
-    if (v >= m) return;
-    for (int ax = 0; ax < 3; ++ax) sum[ax] += pos[3 * v + ax];
-    ++count;
-  };
-  aroundVertex(g.fineTopo, m, [&](int32_t h) {
-    add(tri[nextHalfEdge(h)]);
-    if (g.fineTopo.rotate(h) < 0) add(tri[prevHalfEdge(h)]);  // the far end of a boundary fan
-  });
-  return mean(sum, count, out);
+// Sum and count of the fine neighbours of edge vertex m (id firstNew + k), those not known
+// yet (new vertices from m on) standing in with their coarse prediction.
+uint32_t neighbourSum(const LevelGeometry& g, const std::vector<int32_t>& pos, const std::vector<int32_t>& coarse,
+                      uint32_t firstNew, size_t k, int64_t* sum) {
+  const uint32_t m = firstNew + static_cast<uint32_t>(k);
+  const uint32_t count = g.level.ringSize[k];
+  const uint32_t* ring = &g.level.ring[RefinedLevel::kRingSize * k];
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint32_t v = ring[i];
+    const int32_t* p = v < m ? &pos[3 * size_t{v}] : &coarse[3 * size_t{v - firstNew}];
+    for (int ax = 0; ax < 3; ++ax) sum[ax] += p[ax];
+  }
+  return count;
 }
 
 // Mean of the fine parallelograms around new vertex m over known vertices (< m). False if
@@ -218,10 +225,10 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
 
 // Prediction of new vertex k (id firstNew + k) under fine `rule` and `correction`, clamped
 // to the grid. `coarse` holds the coarse (stencil) predictions, `residuals` the residuals
-// against them of the vertices before k, `normal` the scaled coarse normal of k's context.
+// against them of the vertices before k, `context` k's residual context (its coarse normal).
 void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t firstNew, size_t k, int rule,
              int correction, const std::vector<int32_t>& coarse, const std::vector<int32_t>& residuals,
-             const int32_t* normal, int32_t* out) {
+             const ResidualContext& context, int32_t* out) {
   int64_t p[3] = {coarse[3 * k], coarse[3 * k + 1], coarse[3 * k + 2]};
   const bool edgeVertex = k < g.level.splitEdge.size();
   if (edgeVertex && rule == kParallelogram) {
@@ -230,16 +237,25 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
       for (int ax = 0; ax < 3; ++ax) p[ax] = q[ax];
   }
   if (edgeVertex && rule == kBlend) {
-    // Along the surface the centroid of the known fine neighbours, across it the stencil:
-    // p + (c - p) - n (n . (c - p)) / (n . n), n the coarse normal of the split edge (the
-    // area vectors of its faces, scaled below 2^15: ResidualContext::normal).
-    int64_t c[3];
-    if (neighbourCentroid(g, pos, firstNew + static_cast<uint32_t>(k), c)) {
-      const int64_t n[3] = {normal[0], normal[1], normal[2]};
-      const int64_t nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-      const int64_t d[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
-      const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
-      for (int ax = 0; ax < 3; ++ax) p[ax] += d[ax] - (nn > 0 ? floorDiv(2 * n[ax] * nd + nn, 2 * nn) : 0);
+    // Along the surface the centroid c of the fine neighbours, across it the stencil:
+    // p + d - n (n . d) / (n . n), d = c - p, n the coarse normal of the split edge (the area
+    // vectors of its faces, scaled below 2^15: ResidualContext::normal); (n . d) / (n . n)
+    // rounded in 2^-16 (one division). The neighbours count at their coarse prediction,
+    // those on the other edges of the vertex's coarse faces decoded before it (always fine
+    // neighbours) at their position: their residual against the coarse prediction is added.
+    int64_t sum[3] = {0, 0, 0};
+    const uint32_t count = neighbourSum(g, pos, coarse, firstNew, k, sum);
+    if (count > 0) {
+      // d = c - p = (sum - count p) / count, the division by count as a multiplication by
+      // 2^20 / count rounded (one 32-bit division instead of three 64-bit ones).
+      const int64_t reciprocal = ((uint32_t{1} << 20) + count / 2) / count;
+      int64_t d[3];
+      for (int ax = 0; ax < 3; ++ax) d[ax] = floorDiv((sum[ax] - count * p[ax]) * reciprocal + (int64_t{1} << 19), int64_t{1} << 20);
+      const int32_t* n = context.normal;
+      const int64_t nn = int64_t{n[0]} * n[0] + int64_t{n[1]} * n[1] + int64_t{n[2]} * n[2];
+      const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];  // |nd| < 2^42
+      const int64_t s = nn > 0 ? floorDiv(2 * (nd << 16) + nn, 2 * nn) : 0;
+      for (int ax = 0; ax < 3; ++ax) p[ax] += d[ax] - floorDiv(n[ax] * s + (int64_t{1} << 15), int64_t{1} << 16);
     }
   }
   if (correction != 0 && edgeVertex) {
@@ -392,10 +408,10 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   // models adapt as in the real coding), keeping the cheapest: first stencil, rule and
   // correction (with a middle link), then the link. (The neighbour correction is judged
   // with the neighbours' residuals of the same stencil.)
-  auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, const std::vector<int32_t>& re, size_t k,
-                         int32_t* r) {
+  auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, const std::vector<int32_t>& re,
+                         size_t k, int32_t* r) {
     int32_t q[3];
-    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, contexts[k].normal, q);
+    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, contexts[k], q);
     for (int ax = 0; ax < 3; ++ax) r[ax] = pos[3 * (firstNew + k) + ax] - q[ax];
   };
   std::vector<size_t> members;
@@ -425,7 +441,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     // combinations finds streams under 0.1 % smaller, at several times the cost), each cost
     // charged for the decoding work of its choice.
     auto rate = [](const LevelChoice& ch) {  // in 1/1024
-      return 1024 + kDecodeWorkCharge * ((ch.rule != kCoarseOnly) + (ch.correction != 0));
+      return 1024 + kDecodeWorkCharge * ((ch.rule == kParallelogram) + (ch.correction != 0)) + kBlendCharge * (ch.rule == kBlend);
     };
     best.link = 2;
     uint64_t bestCost = trialCost(best, UINT64_MAX) * rate(best) / 1024;
@@ -517,7 +533,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
     const ResidualContext& c = contexts[k];
     const int link = choice[c.edgeClass].link;
     int32_t q[3];
-    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, residuals, c.normal, q);
+    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, residuals, c, q);
     int32_t coded[3] = {0, 0, 0};  // activity() reads the values not decoded yet, unused
     for (int role : {1, 2, 0})
       if (!models.residual[role][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
