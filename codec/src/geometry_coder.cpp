@@ -240,9 +240,8 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
     // Along the surface the centroid c of the fine neighbours, across it the stencil:
     // p + d - n (n . d) / (n . n), d = c - p, n the coarse normal of the split edge (the area
     // vectors of its faces, scaled below 2^15: ResidualContext::normal); (n . d) / (n . n)
-    // rounded in 2^-16 (one division). The neighbours count at their coarse prediction,
-    // those on the other edges of the vertex's coarse faces decoded before it (always fine
-    // neighbours) at their position: their residual against the coarse prediction is added.
+    // rounded in 2^-16 (one division). The neighbours decoded before the vertex count at
+    // their position, the others at their coarse prediction (neighbourSum).
     int64_t sum[3] = {0, 0, 0};
     const uint32_t count = neighbourSum(g, pos, coarse, firstNew, k, sum);
     if (count > 0) {
