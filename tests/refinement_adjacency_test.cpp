@@ -1,13 +1,14 @@
 // The refinement derives the adjacency of the finer mesh from its own structure instead of
 // searching for it (decoder speed). It must be exactly what a search finds: checked on
 // random refinements (random split, centre, diagonal and flip symbols) of generated meshes.
-// So must the rings of fine neighbours it gathers for the geometry's blend rule.
+// So must the rings of fine neighbours the geometry's blend rule reads from it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <vector>
 
+#include "../codec/src/fine_rings.h"
 #include "../codec/src/mesh_topology.h"
 #include "../codec/src/refinement.h"
 #include "mesh_generators.h"
@@ -56,8 +57,9 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
         ASSERT_EQ(refined.topology.twin, searched.twin);
         ASSERT_EQ(refined.topology.valence, searched.valence);
         ASSERT_EQ(refined.topology.vertexEdge, searched.vertexEdge);
-        // The rings of the edge vertices: the vertices they share a fine edge with, read
-        // here from the triangles themselves.
+        // The rings of the edge vertices (their half-edges' other ends and a boundary far
+        // end) must be exactly the vertices they share an undirected fine edge with, each
+        // once, none left out by the bound of six.
         std::vector<std::vector<uint32_t>> expected(refined.splitEdge.size());
         for (size_t f = 0; f < refined.triangles.size(); f += 3)
           for (int i = 0; i < 3; ++i) {
@@ -69,10 +71,12 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
               if (std::find(e.begin(), e.end(), v) == e.end()) e.push_back(v);
             }
           }
-        ASSERT_EQ(refined.ringSize.size(), expected.size());
+        wavemesh::FineRings fine;
+        fine.build(mesh.indices, coarse, refined, vertices);
+        ASSERT_EQ(fine.size.size(), expected.size());
         for (size_t j = 0; j < expected.size(); ++j) {
-          std::vector<uint32_t> ring(refined.ring.begin() + wavemesh::RefinedLevel::kRingSize * j,
-                                     refined.ring.begin() + wavemesh::RefinedLevel::kRingSize * j + refined.ringSize[j]);
+          std::vector<uint32_t> ring(fine.ring.begin() + wavemesh::FineRings::kSize * j,
+                                     fine.ring.begin() + wavemesh::FineRings::kSize * j + fine.size[j]);
           std::sort(ring.begin(), ring.end());
           std::sort(expected[j].begin(), expected[j].end());
           ASSERT_EQ(ring, expected[j]) << "edge vertex " << j;

@@ -192,11 +192,11 @@ bool mean(const int64_t* sum, int64_t count, int64_t* out) {
 
 // Sum and count of the fine neighbours of edge vertex m (id firstNew + k), those not known
 // yet (new vertices from m on) standing in with their coarse prediction.
-uint32_t neighbourSum(const LevelGeometry& g, const std::vector<int32_t>& pos, const std::vector<int32_t>& coarse,
+uint32_t neighbourSum(const FineRings& rings, const std::vector<int32_t>& pos, const std::vector<int32_t>& coarse,
                       uint32_t firstNew, size_t k, int64_t* sum) {
   const uint32_t m = firstNew + static_cast<uint32_t>(k);
-  const uint32_t count = g.level.ringSize[k];
-  const uint32_t* ring = &g.level.ring[RefinedLevel::kRingSize * k];
+  const uint32_t count = rings.size[k];
+  const uint32_t* ring = &rings.ring[FineRings::kSize * k];
   for (uint32_t i = 0; i < count; ++i) {
     const uint32_t v = ring[i];
     const int32_t* p = v < m ? &pos[3 * size_t{v}] : &coarse[3 * size_t{v - firstNew}];
@@ -228,7 +228,7 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
 // against them of the vertices before k, `context` k's residual context (its coarse normal).
 void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t firstNew, size_t k, int rule,
              int correction, const std::vector<int32_t>& coarse, const std::vector<int32_t>& residuals,
-             const ResidualContext& context, int32_t* out) {
+             const FineRings& rings, const ResidualContext& context, int32_t* out) {
   int64_t p[3] = {coarse[3 * k], coarse[3 * k + 1], coarse[3 * k + 2]};
   const bool edgeVertex = k < g.level.splitEdge.size();
   if (edgeVertex && rule == kParallelogram) {
@@ -243,7 +243,7 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
     // rounded in 2^-16 (one division). The neighbours decoded before the vertex count at
     // their position, the others at their coarse prediction (neighbourSum).
     int64_t sum[3] = {0, 0, 0};
-    const uint32_t count = neighbourSum(g, pos, coarse, firstNew, k, sum);
+    const uint32_t count = neighbourSum(rings, pos, coarse, firstNew, k, sum);
     if (count > 0) {
       // d = c - p = (sum - count p) / count, the division by count as a multiplication by
       // 2^20 / count rounded (one 32-bit division instead of three 64-bit ones).
@@ -407,10 +407,12 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   // models adapt as in the real coding), keeping the cheapest: first stencil, rule and
   // correction (with a middle link), then the link. (The neighbour correction is judged
   // with the neighbours' residuals of the same stencil.)
+  FineRings rings;  // for the blend rule
+  if (!midpointOnly) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
   auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, const std::vector<int32_t>& re,
                          size_t k, int32_t* r) {
     int32_t q[3];
-    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, contexts[k], q);
+    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, rings, contexts[k], q);
     for (int ax = 0; ax < 3; ++ax) r[ax] = pos[3 * (firstNew + k) + ax] - q[ax];
   };
   std::vector<size_t> members;
@@ -526,13 +528,15 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
   const int classStencil[GeometryModels::kEdgeClasses] = {choice[0].stencil, choice[1].stencil};
   std::vector<int32_t> coarse, residuals(3 * count);
   coarsePredictions(g, *pos, areas, contexts, classStencil, &coarse);
+  FineRings rings;
+  if (choice[0].rule == kBlend || choice[1].rule == kBlend) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
   const int64_t maxq = (int64_t{1} << g.bits) - 1;
   pos->resize(pos->size() + 3 * count);
   for (size_t k = 0; k < count; ++k) {
     const ResidualContext& c = contexts[k];
     const int link = choice[c.edgeClass].link;
     int32_t q[3];
-    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, residuals, c, q);
+    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, residuals, rings, c, q);
     int32_t coded[3] = {0, 0, 0};  // activity() reads the values not decoded yet, unused
     for (int role : {1, 2, 0})
       if (!models.residual[role][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "entropy.h"
+#include "fine_rings.h"
 #include "mesh_topology.h"
 #include "refinement.h"
 

@@ -50,13 +50,6 @@ struct RefinedLevel {
   std::vector<int32_t> splitEdge;     // per edge vertex: the coarse half-edge it splits
   std::vector<uint32_t> centreFace;   // per centre vertex (numbered after the edge vertices)
   std::vector<int32_t> edgeVertex;    // per coarse half-edge: the vertex splitting it, or -1
-  // The fine neighbours of every edge vertex (the other ends of its fine edges), gathered
-  // as the sub-faces are made: kRingSize slots per edge vertex, ringSize[j] of them used.
-  // An edge vertex lies in at most 3 fine faces on each side of its coarse edge, so it has
-  // at most 6 neighbours (a boundary one at most 4).
-  static constexpr uint32_t kRingSize = 6;
-  std::vector<uint32_t> ring;
-  std::vector<uint8_t> ringSize;
   bool regular = false;
 };
 
@@ -205,21 +198,7 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   twin.assign(3 * fineFaces, -1);
   std::vector<int32_t> along(2 * halfEdges, -1);
   int32_t written = 0;
-  out->ring.resize(RefinedLevel::kRingSize * edgeVertices);
-  out->ringSize.assign(edgeVertices, 0);
-  uint32_t* ring = out->ring.data();
-  uint8_t* ringSize = out->ringSize.data();
-  // b is a fine neighbour of a; kept if a is an edge vertex. (Inlined at each call below,
-  // where whether a corner is an edge vertex never changes: the branch is predictable.)
-  auto neighbour = [&](uint32_t a, uint32_t b) {
-    const uint32_t j = a - vertexCount;
-    if (j >= edgeVertices || ringSize[j] >= RefinedLevel::kRingSize) return;  // the bound: corrupt streams
-    ring[RefinedLevel::kRingSize * j + ringSize[j]++] = b;
-  };
   auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
-    neighbour(a, b);
-    neighbour(b, c);
-    neighbour(c, a);
     ft[written] = a;
     ft[written + 1] = b;
     ft[written + 2] = c;
@@ -310,10 +289,6 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     }
   }
   const size_t fineHalfEdges = out->triangles.size();
-  // On a boundary coarse edge a -> b, the new vertex's half-edges lead to b but not to a:
-  // a is the far end of its fan.
-  for (size_t h = 0; h < halfEdges; ++h)
-    if (ctwin[h] < 0 && mid[h] >= 0) neighbour(static_cast<uint32_t>(mid[h]), coarse[h]);
 
   // Edge flips.
   std::vector<uint8_t> involved(faceCount, 0);
@@ -374,9 +349,6 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     relink(e2, qb);
     relink(e2 + 1, bp);
     relink(e1 + 1, e2 + 2);
-    // The new fine edge p q (p is f's new vertex, q the apex in g, new or not).
-    neighbour(p, q);
-    neighbour(q, p);
   }
 
   // Valence and one outgoing half-edge per vertex (the boundary one if any, else the first).
