@@ -34,6 +34,10 @@ class Simplifier {
     remaining_.assign(topo.valence.begin(), topo.valence.end());
     cover_.assign(faceCount_, -1);
     childFaces_.assign(2 * size_t{n}, -1);
+    // A level keeps about 3/8 of its faces (1:4 merges keep 1/4, the rest more); growing the
+    // list by doubling instead copied it into fresh pages again and again (page faults were
+    // a sixth of those of a whole encode).
+    coarse_.reserve(faceCount_ / 2 + 16);
     pairChild_ = EdgeMap(n / 2 + 16);
     buildNeighbours();
   }
