@@ -73,10 +73,9 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
           }
         wavemesh::FineRings fine;
         fine.build(mesh.indices, coarse, refined, vertices);
-        ASSERT_EQ(fine.size.size(), expected.size());
+        ASSERT_EQ(fine.edgeVertices(), expected.size());
         for (size_t j = 0; j < expected.size(); ++j) {
-          std::vector<uint32_t> ring(fine.ring.begin() + wavemesh::FineRings::kSize * j,
-                                     fine.ring.begin() + wavemesh::FineRings::kSize * j + fine.size[j]);
+          std::vector<uint32_t> ring(fine.neighbours(j), fine.neighbours(j) + fine.count(j));
           std::sort(ring.begin(), ring.end());
           std::sort(expected[j].begin(), expected[j].end());
           ASSERT_EQ(ring, expected[j]) << "edge vertex " << j;

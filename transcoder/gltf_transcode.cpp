@@ -16,6 +16,9 @@
 // loadMesh()/saveMesh() and glTF assets through loadAsset()/saveAsset(), the places that pick
 // a file format; each verb branches once on whether its files are glTF.
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <cctype>
 #include <charconv>
@@ -674,6 +677,14 @@ int run(const Command& cmd) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // The codec frees and allocates level-sized buffers level after level. With glibc's
+  // defaults the freed memory goes back to the kernel (heap trimming, and mmap for large
+  // blocks) and is faulted in again at the next level: keeping it makes an encode of a
+  // 35k-vertex mesh about 12 % faster. A one-shot process loses nothing by keeping it.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
   Command cmd;
   try {
     cmd = parseCommandLine(argc, argv);

@@ -9,6 +9,7 @@
 // decoder about 6 % of its time on meshes that never use it.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -17,28 +18,42 @@
 
 namespace wavemesh {
 
-struct FineRings {
+class FineRings {
+ public:
   static constexpr uint32_t kSize = 6;
-  std::vector<uint32_t> ring;  // kSize slots per edge vertex, size[j] of them used
-  std::vector<uint8_t> size;
+
+  size_t edgeVertices() const { return size.empty() ? 0 : size.size() - 1; }
+  uint32_t count(size_t j) const { return size[j]; }
+  const uint32_t* neighbours(size_t j) const { return &ring[kSize * j]; }
 
   // `coarse` and `coarseTopo`: the level's coarse mesh; `firstNew`: its vertex count.
   void build(const std::vector<uint32_t>& coarse, const Topology& coarseTopo, const RefinedLevel& level,
              uint32_t firstNew) {
     const size_t edges = level.splitEdge.size();
-    ring.resize(kSize * edges);
-    size.assign(edges, 0);
+    // One slot more, at index `edges`, takes the half-edges from other vertices: no branch
+    // on the kind of vertex, which alternates unpredictably along the triangles.
+    ring.resize(kSize * (edges + 1));
+    size.assign(edges + 1, 0);
     auto add = [&](uint32_t u, uint32_t v) {
-      const size_t j = u - firstNew;  // huge for a coarse vertex
-      if (j < edges && size[j] < kSize) ring[kSize * j + size[j]++] = v;
+      const size_t j = std::min<size_t>(u - firstNew, edges);  // `edges` for a coarse or centre vertex
+      if (size[j] < kSize) ring[kSize * j + size[j]++] = v;
+      size[edges] = 0;
     };
     const std::vector<uint32_t>& tri = level.triangles;
-    for (size_t h = 0; h < tri.size(); ++h) add(tri[h], tri[nextHalfEdge(static_cast<int32_t>(h))]);
+    for (size_t f = 0; f + 2 < tri.size(); f += 3) {
+      add(tri[f], tri[f + 1]);
+      add(tri[f + 1], tri[f + 2]);
+      add(tri[f + 2], tri[f]);
+    }
     for (size_t h = 0; h < coarse.size(); ++h) {
       const int32_t m = level.edgeVertex[h];
       if (coarseTopo.twin[h] < 0 && m >= 0) add(static_cast<uint32_t>(m), coarse[h]);
     }
   }
+
+ private:
+  std::vector<uint32_t> ring;  // kSize slots per edge vertex, size[j] of them used
+  std::vector<uint8_t> size;
 };
 
 }  // namespace wavemesh

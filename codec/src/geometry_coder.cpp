@@ -195,8 +195,8 @@ bool mean(const int64_t* sum, int64_t count, int64_t* out) {
 uint32_t neighbourSum(const FineRings& rings, const std::vector<int32_t>& pos, const std::vector<int32_t>& coarse,
                       uint32_t firstNew, size_t k, int64_t* sum) {
   const uint32_t m = firstNew + static_cast<uint32_t>(k);
-  const uint32_t count = rings.size[k];
-  const uint32_t* ring = &rings.ring[FineRings::kSize * k];
+  const uint32_t count = rings.count(k);
+  const uint32_t* ring = rings.neighbours(k);
   for (uint32_t i = 0; i < count; ++i) {
     const uint32_t v = ring[i];
     const int32_t* p = v < m ? &pos[3 * size_t{v}] : &coarse[3 * size_t{v - firstNew}];
