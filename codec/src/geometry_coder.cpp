@@ -149,7 +149,7 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
         const int64_t nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
         if (nn == 0) continue;
         const int64_t dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];  // |dn| < 2^41
-        const int64_t s = floorDiv(2 * (dn << 20) + nn, 2 * nn);       // |s| < 2^45
+        const int64_t s = floorDiv(dn * (int64_t{2} << 20) + nn, 2 * nn);  // |s| < 2^45
         for (int ax = 0; ax < 3; ++ax) {
           const int64_t term = floorDiv(s * n[ax] + (int64_t{1} << 15), int64_t{1} << 16);
           e[ax] += end ? term : -term;
@@ -253,7 +253,7 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
       const int32_t* n = context.normal;
       const int64_t nn = int64_t{n[0]} * n[0] + int64_t{n[1]} * n[1] + int64_t{n[2]} * n[2];
       const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];  // |nd| < 2^42
-      const int64_t s = nn > 0 ? floorDiv(2 * (nd << 16) + nn, 2 * nn) : 0;
+      const int64_t s = nn > 0 ? floorDiv(nd * (int64_t{2} << 16) + nn, 2 * nn) : 0;
       for (int ax = 0; ax < 3; ++ax) p[ax] += d[ax] - floorDiv(n[ax] * s + (int64_t{1} << 15), int64_t{1} << 16);
     }
   }
