@@ -351,8 +351,6 @@ bool sharpDihedral(const int64_t* u, const int64_t* v) {
 }
 
 std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int64_t>& areas) {
-  std::vector<int64_t> small(areas);  // each face's area vector scaled below 2^13
-  for (size_t f = 0; f < small.size(); f += 3) scaleBelow(&small[f], 13);
   std::vector<ResidualContext> out;
   out.reserve(g.level.splitEdge.size() + g.level.centreFace.size());
   auto make = [&](const int64_t* n) {
@@ -378,7 +376,16 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
     if (t >= 0)
       for (int ax = 0; ax < 3; ++ax) n[ax] += areas[3 * static_cast<size_t>(t / 3) + ax];
     ResidualContext c = make(n);
-    c.edgeClass = t < 0 || sharpDihedral(&small[f1], &small[3 * static_cast<size_t>(t / 3)]);
+    if (t < 0) {
+      c.edgeClass = 1;
+    } else {
+      // Each face's area vector scaled below 2^13, for the products of the dihedral test.
+      const size_t f2 = 3 * static_cast<size_t>(t / 3);
+      int64_t u[3] = {areas[f1], areas[f1 + 1], areas[f1 + 2]}, v[3] = {areas[f2], areas[f2 + 1], areas[f2 + 2]};
+      scaleBelow(u, 13);
+      scaleBelow(v, 13);
+      c.edgeClass = sharpDihedral(u, v);
+    }
     out.push_back(c);
   }
   for (uint32_t f : g.level.centreFace) out.push_back(make(&areas[3 * static_cast<size_t>(f)]));
