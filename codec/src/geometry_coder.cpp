@@ -25,6 +25,11 @@ inline int64_t floorDiv(int64_t a, int64_t b) {
   return q - (r < 0);
 }
 
+// a / 2^s rounded down: an arithmetic shift (C++20 defines >> so on negative values; every
+// compiler this builds with does it already).
+static_assert((-3 >> 1) == -2, "arithmetic right shift");
+inline int64_t floorShift(int64_t a, int s) { return a >> s; }
+
 // Bits needed to write v: 0 for 0, else the position of its highest set bit plus one.
 inline int bitLength(uint64_t v) {
 #if defined(__GNUC__) || defined(__clang__)
@@ -96,8 +101,9 @@ std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int
   const int shift = std::max(0, 2 * g.bits - 34);
   std::vector<int64_t> n(3 * static_cast<size_t>(g.coarseTopo.vertexEdge.size()), 0);
   for (size_t f = 0; f < tri.size(); f += 3) {
-    int64_t fn[3];
-    for (int ax = 0; ax < 3; ++ax) fn[ax] = shiftTowardsZero(areas[f + ax], shift);
+    int64_t fn[3] = {areas[f], areas[f + 1], areas[f + 2]};
+    if (shift > 0)  // only above 17 bits
+      for (int ax = 0; ax < 3; ++ax) fn[ax] = shiftTowardsZero(fn[ax], shift);
     for (size_t i = f; i < f + 3; ++i)
       for (int ax = 0; ax < 3; ++ax) n[3 * tri[i] + ax] += fn[ax];
   }
@@ -131,7 +137,7 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
         for (int ax = 0; ax < 3; ++ax) {
           const int64_t s = 8 * (int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) + 2 * (int64_t{pos[3 * c + ax]} + pos[3 * d + ax]) -
                             (int64_t{pos[3 * w[0] + ax]} + pos[3 * w[1] + ax] + pos[3 * w[2] + ax] + pos[3 * w[3] + ax]);
-          p[ax] = static_cast<int32_t>(floorDiv(s + 8, 16));
+          p[ax] = static_cast<int32_t>(floorShift(s + 8, 4));
         }
         continue;
       }
@@ -151,15 +157,15 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
         const int64_t dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];  // |dn| < 2^41
         const int64_t s = floorDiv(dn * (int64_t{2} << 20) + nn, 2 * nn);  // |s| < 2^45
         for (int ax = 0; ax < 3; ++ax) {
-          const int64_t term = floorDiv(s * n[ax] + (int64_t{1} << 15), int64_t{1} << 16);
+          const int64_t term = floorShift(s * n[ax] + (int64_t{1} << 15), 16);
           e[ax] += end ? term : -term;
         }
       }
       for (int ax = 0; ax < 3; ++ax)
-        p[ax] = static_cast<int32_t>(floorDiv(64 * (int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) + e[ax] + 64, 128));
+        p[ax] = static_cast<int32_t>(floorShift(64 * (int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) + e[ax] + 64, 7));
       continue;
     }
-    for (int ax = 0; ax < 3; ++ax) p[ax] = static_cast<int32_t>(floorDiv(int64_t{pos[3 * a + ax]} + pos[3 * b + ax], 2));
+    for (int ax = 0; ax < 3; ++ax) p[ax] = static_cast<int32_t>(floorShift(int64_t{pos[3 * a + ax]} + pos[3 * b + ax], 1));
   }
   for (size_t k = 0; k < g.level.centreFace.size(); ++k) {
     const uint32_t* f = &tri[3 * g.level.centreFace[k]];
@@ -249,12 +255,12 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
       // 2^20 / count rounded (one 32-bit division instead of three 64-bit ones).
       const int64_t reciprocal = ((uint32_t{1} << 20) + count / 2) / count;
       int64_t d[3];
-      for (int ax = 0; ax < 3; ++ax) d[ax] = floorDiv((sum[ax] - count * p[ax]) * reciprocal + (int64_t{1} << 19), int64_t{1} << 20);
+      for (int ax = 0; ax < 3; ++ax) d[ax] = floorShift((sum[ax] - count * p[ax]) * reciprocal + (int64_t{1} << 19), 20);
       const int32_t* n = context.normal;
       const int64_t nn = int64_t{n[0]} * n[0] + int64_t{n[1]} * n[1] + int64_t{n[2]} * n[2];
       const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];  // |nd| < 2^42
       const int64_t s = nn > 0 ? floorDiv(nd * (int64_t{2} << 16) + nn, 2 * nn) : 0;
-      for (int ax = 0; ax < 3; ++ax) p[ax] += d[ax] - floorDiv(n[ax] * s + (int64_t{1} << 15), int64_t{1} << 16);
+      for (int ax = 0; ax < 3; ++ax) p[ax] += d[ax] - floorShift(n[ax] * s + (int64_t{1} << 15), 16);
     }
   }
   if (correction != 0 && edgeVertex) {
