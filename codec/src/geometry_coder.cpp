@@ -8,14 +8,15 @@ namespace wavemesh {
 namespace {
 
 constexpr size_t kSearchSample = 256;  // vertices the encoder's predictor choice looks at
-// What the encoder charges, in 1/1024 of a choice's estimated cost, for the decoding time
-// of a fine rule or a neighbour correction. Parallelogram and correction: 40 each (either
-// must save about 4 % to be chosen; measured on the corpus at 12 bits: +0.6 % size, and
-// horse decoded 14 % faster; without the charge they saved 0.05 % and 0.5 %). Blend: 80
-// (with 40 the corpus is 0.8 % smaller, but horse uses it on its two finest levels instead
-// of one and decodes 1.10 times slower than without the rule instead of 1.06 times).
+// What the encoder charges for the decoding time of a fine rule or a neighbour correction.
+// Parallelogram and correction: 40/1024 of the choice's estimated cost each (either must
+// save about 4 % to be chosen; measured on the corpus at 12 bits: +0.6 % size, and horse
+// decoded 14 % faster; without the charge they saved 0.05 % and 0.5 %). Blend: 1/2 bit per
+// vertex, since its decoding time goes with the vertices, not with the bits (the same
+// decoding time as 40/1024 on horse, and 0.2 % smaller on the corpus; 80/1024 gave 0.8 %
+// more bytes and made horse decode 3 % faster).
 constexpr uint64_t kDecodeWorkCharge = 40;
-constexpr uint64_t kBlendCharge = 80;
+constexpr uint64_t kBlendChargePerVertex = 128;  // in 1/256 bit, BitCost's unit
 
 // a / b rounded down, for b > 0. Without a branch on the sign of a: the signs of the values
 // divided here are as unpredictable as the data, and a mispredicted branch cost more than
@@ -455,17 +456,23 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     // combinations finds streams under 0.1 % smaller, at several times the cost), each cost
     // charged for the decoding work of its choice.
     auto rate = [](const LevelChoice& ch) {  // in 1/1024
-      return 1024 + kDecodeWorkCharge * ((ch.rule == kParallelogram) + (ch.correction != 0)) + kBlendCharge * (ch.rule == kBlend);
+      return 1024 + kDecodeWorkCharge * ((ch.rule == kParallelogram) + (ch.correction != 0));
+    };
+    const uint64_t blendCharge = kBlendChargePerVertex * members.size();
+    auto charged = [&](uint64_t cost, const LevelChoice& ch) {
+      return cost * rate(ch) / 1024 + (ch.rule == kBlend ? blendCharge : 0);
     };
     best.link = 2;
-    uint64_t bestCost = trialCost(best, UINT64_MAX) * rate(best) / 1024;
+    uint64_t bestCost = charged(trialCost(best, UINT64_MAX), best);
     auto tryEach = [&](int LevelChoice::*field, int values) {
       LevelChoice ch = best;
       for (int v = 0; v < values; ++v) {
         if (v == best.*field) continue;
         ch.*field = v;
-        const uint64_t c = trialCost(ch, bestCost * 1024 / rate(ch));
-        if (c != UINT64_MAX && c * rate(ch) / 1024 < bestCost) bestCost = c * rate(ch) / 1024, best = ch;
+        const uint64_t extra = ch.rule == kBlend ? blendCharge : 0;
+        if (extra >= bestCost) continue;
+        const uint64_t c = trialCost(ch, (bestCost - extra) * 1024 / rate(ch));
+        if (c != UINT64_MAX && charged(c, ch) < bestCost) bestCost = charged(c, ch), best = ch;
       }
     };
     tryEach(&LevelChoice::stencil, kStencilCount);
