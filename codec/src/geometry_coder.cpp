@@ -12,9 +12,9 @@ constexpr size_t kSearchSample = 256;  // vertices the encoder's predictor choic
 // Parallelogram and correction: 40/1024 of the choice's estimated cost each (either must
 // save about 4 % to be chosen; measured on the corpus at 12 bits: +0.6 % size, and horse
 // decoded 14 % faster; without the charge they saved 0.05 % and 0.5 %). Blend: 1/2 bit per
-// vertex, since its decoding time goes with the vertices, not with the bits (the same
-// decoding time as 40/1024 on horse, and 0.2 % smaller on the corpus; 80/1024 gave 0.8 %
-// more bytes and made horse decode 3 % faster).
+// vertex, since its decoding time goes with the vertices, not with the bits (against
+// 40/1024: 0.2 % smaller on the corpus, horse decodes 1.5 % slower; against 80/1024: 1 %
+// smaller, horse decodes 4.5 % slower, 1.44 to 1.46 times Draco cl10).
 constexpr uint64_t kDecodeWorkCharge = 40;
 constexpr uint64_t kBlendChargePerVertex = 128;  // in 1/256 bit, BitCost's unit
 
