@@ -231,10 +231,10 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
 }
 
 // Prediction of new vertex k (id firstNew + k) under fine `rule` and `correction`, clamped
-// to the grid. `coarse` holds the coarse (stencil) predictions, `residuals` the residuals
-// against them of the vertices before k, `context` k's residual context (its coarse normal).
+// to the grid. `coarse` holds the coarse (stencil) predictions, so a vertex decoded before
+// k has the residual pos - coarse; `context` is k's residual context (its coarse normal).
 void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t firstNew, size_t k, int rule,
-             int correction, const std::vector<int32_t>& coarse, const std::vector<int32_t>& residuals,
+             int correction, const std::vector<int32_t>& coarse,
              const FineRings& rings, const ResidualContext& context, int32_t* out) {
   int64_t p[3] = {coarse[3 * k], coarse[3 * k + 1], coarse[3 * k + 2]};
   const bool edgeVertex = k < g.level.splitEdge.size();
@@ -274,7 +274,7 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
       if (e < 0) continue;
       const int32_t v = g.level.edgeVertex[e];
       if (v < 0 || static_cast<uint32_t>(v) - firstNew >= k) continue;
-      for (int ax = 0; ax < 3; ++ax) sum[ax] += residuals[3 * (v - firstNew) + ax];
+      for (int ax = 0; ax < 3; ++ax) sum[ax] += pos[3 * size_t(v) + ax] - coarse[3 * size_t(v - firstNew) + ax];
       ++count;
     }
     if (count > 0)
@@ -408,13 +408,11 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
   const std::vector<int64_t> areas = coarseFaceAreas(g, pos);
   const std::vector<ResidualContext> contexts = residualContexts(g, areas);
-  std::vector<int32_t> coarse[kStencilCount], residuals[kStencilCount];
+  std::vector<int32_t> coarse[kStencilCount];
   const int stencils = midpointOnly ? 1 : kStencilCount;
   for (int st = 0; st < stencils; ++st) {
     const int uniform[GeometryModels::kEdgeClasses] = {st, st};
     coarsePredictions(g, pos, areas, contexts, uniform, &coarse[st]);
-    residuals[st].resize(3 * count);
-    for (size_t i = 0; i < 3 * count; ++i) residuals[st][i] = pos[3 * firstNew + i] - coarse[st][i];
   }
   // Each class's choice is judged by the cost of coding a regular sample of at most
   // kSearchSample of its vertices with a copy of the models as they stand (BitCost: the
@@ -423,10 +421,9 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   // with the neighbours' residuals of the same stencil.)
   FineRings rings;  // for the blend rule
   if (!midpointOnly) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
-  auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, const std::vector<int32_t>& re,
-                         size_t k, int32_t* r) {
+  auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, size_t k, int32_t* r) {
     int32_t q[3];
-    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, re, rings, contexts[k], q);
+    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, rings, contexts[k], q);
     for (int ax = 0; ax < 3; ++ax) r[ax] = pos[3 * (firstNew + k) + ax] - q[ax];
   };
   std::vector<size_t> members;
@@ -437,7 +434,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     BitCost cost;
     for (size_t i = 0; i < members.size() && cost.total <= bound; ++i) {
       int32_t r[3];
-      residualsOf(ch, coarse[ch.stencil], residuals[ch.stencil], members[i], r);
+      residualsOf(ch, coarse[ch.stencil], members[i], r);
       encodeResidual(cost, *trial, contexts[members[i]], ch.link, r);
     }
     return cost.total <= bound ? cost.total : UINT64_MAX;
@@ -481,7 +478,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     // The link changes only the normal-most values, coded with models of their own: the
     // links are compared on those alone, from the sample's residuals under the best so far.
     std::vector<int32_t> r(3 * members.size());
-    for (size_t i = 0; i < members.size(); ++i) residualsOf(best, coarse[best.stencil], residuals[best.stencil], members[i], &r[3 * i]);
+    for (size_t i = 0; i < members.size(); ++i) residualsOf(best, coarse[best.stencil], members[i], &r[3 * i]);
     uint64_t bestLinkCost = UINT64_MAX;
     for (int link = 0; link < kLinkCount; ++link) {
       *trial = models;
@@ -503,13 +500,12 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
       if (classCount[cl] != 0) writeChoice(rc, m, cl, ch[cl]);
     // The coarse predictions under each class's stencil, as the decoder makes them.
     const int classStencil[GeometryModels::kEdgeClasses] = {ch[0].stencil, ch[1].stencil};
-    std::vector<int32_t> mixed, mixedResiduals(3 * count);
+    std::vector<int32_t> mixed;
     coarsePredictions(g, pos, areas, contexts, classStencil, &mixed);
-    for (size_t i = 0; i < 3 * count; ++i) mixedResiduals[i] = pos[3 * firstNew + i] - mixed[i];
     for (size_t k = 0; k < count; ++k) {
       const LevelChoice& c = ch[contexts[k].edgeClass];
       int32_t r[3];
-      residualsOf(c, mixed, mixedResiduals, k, r);
+      residualsOf(c, mixed, k, r);
       encodeResidual(rc, m, contexts[k], c.link, r);
     }
     rc.finish();
@@ -546,7 +542,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
     if (present[cl]) choice[cl] = readChoice(rc, models, cl);
   const int classStencil[GeometryModels::kEdgeClasses] = {choice[0].stencil, choice[1].stencil};
-  std::vector<int32_t> coarse, residuals(3 * count);
+  std::vector<int32_t> coarse;
   coarsePredictions(g, *pos, areas, contexts, classStencil, &coarse);
   FineRings rings;
   if (choice[0].rule == kBlend || choice[1].rule == kBlend) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
@@ -556,7 +552,7 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
     const ResidualContext& c = contexts[k];
     const int link = choice[c.edgeClass].link;
     int32_t q[3];
-    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, residuals, rings, c, q);
+    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, rings, c, q);
     int32_t coded[3] = {0, 0, 0};  // activity() reads the values not decoded yet, unused
     for (int role : {1, 2, 0})
       if (!models.residual[role][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
@@ -568,7 +564,6 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
       if (x < 0 || x > maxq) return false;
       v[c.order[role]] = static_cast<int32_t>(x);
     }
-    for (int ax = 0; ax < 3; ++ax) residuals[3 * k + ax] = v[ax] - coarse[3 * k + ax];
   }
   return true;
 }

@@ -38,7 +38,7 @@ class Simplifier {
     // list by doubling instead copied it into fresh pages again and again (page faults were
     // a sixth of those of a whole encode).
     coarse_.reserve(faceCount_ / 2 + 16);
-    pairChild_ = EdgeMap(2 * size_t{n} / 3 + 16);  // children: up to about 2/3 of the vertices
+    pairChild_ = EdgeMap(n / 2 + 16);
     buildNeighbours();
   }
 
