@@ -274,7 +274,9 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
       if (e < 0) continue;
       const int32_t v = g.level.edgeVertex[e];
       if (v < 0 || static_cast<uint32_t>(v) - firstNew >= k) continue;
-      for (int ax = 0; ax < 3; ++ax) sum[ax] += pos[3 * static_cast<size_t>(v) + ax] - coarse[3 * static_cast<size_t>(v - firstNew) + ax];
+      const int32_t* decoded = &pos[3 * static_cast<size_t>(v)];
+      const int32_t* predicted = &coarse[3 * static_cast<size_t>(v - firstNew)];
+      for (int ax = 0; ax < 3; ++ax) sum[ax] += decoded[ax] - predicted[ax];  // its residual
       ++count;
     }
     if (count > 0)
