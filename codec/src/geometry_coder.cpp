@@ -500,14 +500,21 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     RangeEncoder rc(out);
     for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
       if (classCount[cl] != 0) writeChoice(rc, m, cl, ch[cl]);
-    // The coarse predictions under each class's stencil, as the decoder makes them.
-    const int classStencil[GeometryModels::kEdgeClasses] = {ch[0].stencil, ch[1].stencil};
-    std::vector<int32_t> mixed;
-    coarsePredictions(g, pos, areas, contexts, classStencil, &mixed);
+    // The coarse predictions under each class's stencil, as the decoder makes them: those of
+    // the search when every class present uses the same stencil, else made again.
+    int classStencil[GeometryModels::kEdgeClasses] = {ch[0].stencil, ch[1].stencil};
+    if (classCount[0] == 0) classStencil[0] = classStencil[1];
+    if (classCount[1] == 0) classStencil[1] = classStencil[0];
+    std::vector<int32_t> mixedStore;
+    const std::vector<int32_t>* mixed = &mixedStore;
+    if (classStencil[0] == classStencil[1] && classStencil[0] < stencils)
+      mixed = &coarse[classStencil[0]];
+    else
+      coarsePredictions(g, pos, areas, contexts, classStencil, &mixedStore);
     for (size_t k = 0; k < count; ++k) {
       const LevelChoice& c = ch[contexts[k].edgeClass];
       int32_t r[3];
-      residualsOf(c, mixed, k, r);
+      residualsOf(c, *mixed, k, r);
       encodeResidual(rc, m, contexts[k], c.link, r);
     }
     rc.finish();

@@ -209,6 +209,17 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     twin[a] = b;
     twin[b] = a;
   };
+  // The fine half-edges along a coarse edge, lo[part] from its lower half-edge and hi[part]
+  // from the other: an unsplit edge's part 0 meets part 0; a split one's part 0 meets the
+  // other's part 1, and part 1 the other's part 0.
+  auto linkAcross = [&](const int32_t* lo, const int32_t* hi, bool split) {
+    if (!split) {
+      if (lo[0] >= 0 && hi[0] >= 0) link(lo[0], hi[0]);
+    } else {
+      if (lo[0] >= 0 && hi[1] >= 0) link(lo[0], hi[1]);
+      if (lo[1] >= 0 && hi[0] >= 0) link(lo[1], hi[0]);
+    }
+  };
   std::vector<uint32_t> firstSub(faceCount);  // first fine face of each coarse face
   for (size_t f = 0; f < halfEdges; f += 3) {
     firstSub[f / 3] = static_cast<uint32_t>(written / 3);
@@ -261,32 +272,19 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       }
     }
     if (notPaired) continue;
-    // Across the face's edges whose twin was emitted before: from the twin t (the lower
-    // half-edge), its part 0 meets this edge's part 0 (unsplit) or part 1, its part 1 this part 0.
+    // Across the face's edges whose twin (the lower half-edge) was emitted before.
     for (int i = 0; i < 3; ++i) {
       const int32_t h = static_cast<int32_t>(f) + i;
       const int32_t t = ctwin[h];
       if (t < 0 || t >= h) continue;
-      const int32_t a0 = along[2 * t], a1 = along[2 * t + 1], b0 = al[2 * i], b1 = al[2 * i + 1];
-      if (mid[t] < 0) {
-        if (a0 >= 0 && b0 >= 0) link(a0, b0);
-      } else {
-        if (a0 >= 0 && b1 >= 0) link(a0, b1);
-        if (a1 >= 0 && b0 >= 0) link(a1, b0);
-      }
+      linkAcross(&along[2 * t], &al[2 * i], mid[t] >= 0);
     }
   }
   // With unpaired twins, the reference order: a pass of its own, from each lower half-edge.
   for (size_t h = 0; h < halfEdges && notPaired; ++h) {
     const int32_t t = topo.twin[h];
     if (t < static_cast<int32_t>(h)) continue;  // boundary, or done from the twin
-    const int32_t a0 = along[2 * h], a1 = along[2 * h + 1], b0 = along[2 * t], b1 = along[2 * t + 1];
-    if (mid[h] < 0) {
-      if (a0 >= 0 && b0 >= 0) link(a0, b0);
-    } else {
-      if (a0 >= 0 && b1 >= 0) link(a0, b1);
-      if (a1 >= 0 && b0 >= 0) link(a1, b0);
-    }
+    linkAcross(&along[2 * h], &along[2 * t], mid[h] >= 0);
   }
   const size_t fineHalfEdges = out->triangles.size();
 
