@@ -206,19 +206,20 @@ struct WrittenLevels {
 };
 
 // Writes the pyramid coarse to fine. levels[0] is the finest step; `base` the coarsest mesh.
+// `scratch` holds globalCount -1s, and does again on return.
 void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>& base,
                  const std::vector<int32_t>& globalPositions, uint32_t globalCount, const EncodeOptions& options,
-                 WrittenLevels* w) {
+                 std::vector<int32_t>* scratch, WrittenLevels* w) {
   const int bits = options.position_bits;
   const bool midpointOnly = options.prediction == EncodeOptions::Prediction::kMidpointOnly;
   w->decToGlobal.clear();
   std::vector<uint32_t> current = base;
-  std::vector<int32_t> scratch(globalCount, -1);
-  w->decToGlobal = compact(&current, &scratch);
+  w->decToGlobal = compact(&current, scratch);
   w->baseTriangles = current;
   w->entries.push_back({0, static_cast<uint32_t>(w->decToGlobal.size()), static_cast<uint32_t>(current.size() / 3)});
 
   std::vector<int32_t> pos;
+  pos.reserve(3 * size_t{globalCount});
   for (uint32_t g : w->decToGlobal) pos.insert(pos.end(), &globalPositions[3 * g], &globalPositions[3 * g] + 3);
   RefinementModels refinementModels;
   GeometryModels geometryModels;
@@ -230,8 +231,9 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
   for (int i = static_cast<int>(levels.size()) - 1; i >= 0; --i) {
     PyramidLevel& level = levels[i];
     const uint32_t coarseVertices = static_cast<uint32_t>(w->decToGlobal.size());
-    std::vector<uint32_t> fineLocal = level.fine;
-    const std::vector<uint32_t> fineIds = compact(&fineLocal, &scratch);
+    // Taken from the level (given back if the level fails: the pyramid ends there).
+    std::vector<uint32_t> fineLocal = std::move(level.fine);
+    const std::vector<uint32_t> fineIds = compact(&fineLocal, scratch);
     for (uint32_t k = 0; k < fineIds.size(); ++k) globalToFine[fineIds[k]] = static_cast<int32_t>(k);
     // The pyramid's adjacency of this mesh, in the same numbering (built again only when a
     // failed attempt already used it up).
@@ -269,6 +271,8 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     }
     for (uint32_t g : fineIds) globalToFine[g] = -1;
     if (!ok) {
+      for (uint32_t& v : fineLocal) v = fineIds[v];
+      level.fine = std::move(fineLocal);
       w->failedLevel = i;
       return;
     }
@@ -302,30 +306,42 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   const size_t vertexCount = mesh.vertexCount();
   if (vertexCount > kMaxVertices || mesh.triangleCount() > kMaxTriangles)
     return Status::Error(StatusCode::kInvalidArgument, "the mesh is larger than the codec's limits");
-  std::vector<uint8_t> used(vertexCount, 0);
-  for (size_t i = 0; i < mesh.indices.size(); ++i) {
-    if (mesh.indices[i] >= vertexCount)
-      return Status::Error(StatusCode::kInvalidArgument, "triangle " + std::to_string(i / 3) + " uses vertex " +
-                                                             std::to_string(mesh.indices[i]) + " but there are only " +
-                                                             std::to_string(vertexCount) + " vertices");
-    used[mesh.indices[i]] = 1;
-  }
+  // Buffers are freed as soon as they are dead: each encode call faults its peak heap back
+  // in after glibc trimmed it, and on a virtual machine a fault costs microseconds.
   Grid grid;
   std::vector<uint32_t> q;
-  Status s = quantizePositions(mesh.positions, used, options.position_bits, &grid, &q);
-  if (!s.ok()) return s;
+  {
+    std::vector<uint8_t> used(vertexCount, 0);
+    for (size_t i = 0; i < mesh.indices.size(); ++i) {
+      if (mesh.indices[i] >= vertexCount)
+        return Status::Error(StatusCode::kInvalidArgument, "triangle " + std::to_string(i / 3) + " uses vertex " +
+                                                               std::to_string(mesh.indices[i]) + " but there are only " +
+                                                               std::to_string(vertexCount) + " vertices");
+      used[mesh.indices[i]] = 1;
+    }
+    Status s = quantizePositions(mesh.positions, used, options.position_bits, &grid, &q);
+    if (!s.ok()) return s;
+  }
 
-  const std::vector<uint32_t> triangles = spatiallySorted(mesh.indices, q, options.position_bits);
-  ManifoldCut cut = cutToManifold(triangles.data(), triangles.size() / 3, static_cast<uint32_t>(vertexCount));
+  ManifoldCut cut;
+  {
+    const std::vector<uint32_t> triangles = spatiallySorted(mesh.indices, q, options.position_bits);
+    cut = cutToManifold(triangles.data(), triangles.size() / 3, static_cast<uint32_t>(vertexCount));
+  }
   if (cut.vertexCount > kMaxVertices)  // copies made by the cut count against the limit too
     return Status::Error(StatusCode::kInvalidArgument, "the mesh is larger than the codec's limits once made manifold");
   std::vector<int32_t> globalPositions(size_t{cut.vertexCount} * 3);
   for (uint32_t v = 0; v < cut.vertexCount; ++v)
     for (int ax = 0; ax < 3; ++ax) globalPositions[3 * v + ax] = static_cast<int32_t>(q[3 * cut.original[v] + ax]);
+  SideData side;
+  for (uint32_t o : cut.extraVertices)
+    for (int ax = 0; ax < 3; ++ax) side.extraPositions.push_back(static_cast<int32_t>(q[3 * o + ax]));
+  std::vector<uint32_t>().swap(q);
 
   // Pyramid, fine to coarse.
   std::vector<PyramidLevel> levels;
-  std::vector<uint32_t> current = cut.triangles;
+  const size_t inputTriangles = cut.triangles.size();
+  std::vector<uint32_t> current = std::move(cut.triangles);
   std::vector<int32_t> scratch(cut.vertexCount, -1);
   const int maxLevels = std::clamp(options.max_levels, 0, static_cast<int>(kMaxLevels) - 1);
   while (static_cast<int>(levels.size()) < maxLevels && !current.empty()) {
@@ -347,6 +363,8 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     if (!worthALevel(removed, ids.size())) break;
     PyramidLevel level;
     level.fine = std::move(current);
+    level.children.reserve(3 * simplified.children.size());
+    level.centres.reserve(4 * simplified.centres.size());
     for (size_t k = 0; k < simplified.children.size(); ++k)
       level.children.insert(level.children.end(), {simplified.children[k], simplified.parentA[k], simplified.parentB[k]});
     for (size_t k = 0; k < simplified.centres.size(); ++k) {
@@ -357,21 +375,20 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     for (uint32_t v : simplified.coarse) current.push_back(ids[v]);
     level.topology = std::move(topo);
     levels.push_back(std::move(level));
-    if (options.progress) options.progress(0.5 * (1.0 - static_cast<double>(current.size()) / cut.triangles.size()));
+    if (options.progress) options.progress(0.5 * (1.0 - static_cast<double>(current.size()) / inputTriangles));
   }
 
   // Coarse to fine; a level whose refinement does not reproduce its mesh ends the pyramid.
   WrittenLevels written;
   for (;;) {
     written = WrittenLevels();
-    writeLevels(levels, current, globalPositions, cut.vertexCount, options, &written);
+    writeLevels(levels, current, globalPositions, cut.vertexCount, options, &scratch, &written);
     if (written.failedLevel < 0) break;
     current = std::move(levels[written.failedLevel].fine);
     levels.resize(written.failedLevel);
   }
 
-  // Side data, in the numbering of the full decoded level.
-  SideData side;
+  // Side data, in the numbering of the full decoded level (the extra positions are in).
   const uint32_t decoded = static_cast<uint32_t>(written.decToGlobal.size());
   std::vector<int64_t> firstCopy(vertexCount, -1);  // input vertex -> its first decoded vertex
   std::vector<uint32_t> outputId(vertexCount, 0);
@@ -386,10 +403,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
       side.mergeTarget.push_back(static_cast<uint32_t>(firstCopy[o]));
     }
   }
-  for (uint32_t o : cut.extraVertices) {
-    outputId[o] = nextOutput++;
-    for (int ax = 0; ax < 3; ++ax) side.extraPositions.push_back(static_cast<int32_t>(q[3 * o + ax]));
-  }
+  for (uint32_t o : cut.extraVertices) outputId[o] = nextOutput++;
   for (uint32_t o : cut.sideTriangles) side.sideTriangles.push_back(outputId[o]);
 
   std::vector<int32_t> basePositions;
