@@ -182,16 +182,27 @@ std::vector<uint32_t> spatiallySorted(const std::vector<uint32_t>& indices, cons
     return x;
   };
   const int shift = std::max(0, bits - 10);
-  std::vector<uint64_t> keys(count);
+  std::vector<uint32_t> code(count);
   for (size_t t = 0; t < count; ++t) {
     const uint32_t v = indices[3 * t];
-    const uint64_t code = spread(q[3 * v] >> shift) | spread(q[3 * v + 1] >> shift) << 1 | spread(q[3 * v + 2] >> shift) << 2;
-    keys[t] = code << 32 | t;
+    code[t] = static_cast<uint32_t>(spread(q[3 * v] >> shift) | spread(q[3 * v + 1] >> shift) << 1 |
+                                    spread(q[3 * v + 2] >> shift) << 2);
   }
-  std::sort(keys.begin(), keys.end());
+  // A stable sort by code (ties in triangle order): three counting-sort passes of 10 bits,
+  // least significant first; std::sort of (code, index) pairs was 4 % of an encode.
+  std::vector<uint32_t> order(count), swapped(count);
+  for (size_t t = 0; t < count; ++t) order[t] = static_cast<uint32_t>(t);
+  for (int pass = 0; pass < 3; ++pass) {
+    const int digitShift = 10 * pass;
+    uint32_t start[1025] = {};
+    for (size_t t = 0; t < count; ++t) ++start[((code[t] >> digitShift) & 0x3FF) + 1];
+    for (int d = 0; d < 1024; ++d) start[d + 1] += start[d];
+    for (uint32_t t : order) swapped[start[(code[t] >> digitShift) & 0x3FF]++] = t;
+    order.swap(swapped);
+  }
   std::vector<uint32_t> out(indices.size());
   for (size_t i = 0; i < count; ++i) {
-    const size_t t = static_cast<uint32_t>(keys[i]);
+    const size_t t = order[i];
     for (int k = 0; k < 3; ++k) out[3 * i + k] = indices[3 * t + k];
   }
   return out;
