@@ -22,6 +22,7 @@
 // Each coarse face is replaced in place by its sub-faces (1, 2, 3 or 4), faces in order.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -38,9 +39,13 @@ struct RefinementModels {
   BitModel regular;
   BitModel split[kSplitContexts];
   BitModel centre;
-  BitModel diagonal;
-  BitModel flip[2];  // context: one or two candidate edges
-  BitModel side;
+  BitModel diagonal[2];  // context: which quad diagonal joins a vertex to the nearer midpoint
+  // Flip contexts from the flip class of each candidate (flipClass()): with one candidate,
+  // its class and whether the face beyond is unsplit; with two, their classes (lower x 4 +
+  // higher); the side bit, which of the two would shorten its edge.
+  BitModel flipOne[8];
+  BitModel flipTwo[16];
+  BitModel side[4];
 };
 
 struct RefinedLevel {
@@ -89,6 +94,29 @@ inline void lengthRanks(const std::vector<uint32_t>& tri, const std::vector<int3
     rank[f + 1] = static_cast<uint8_t>((l2 < l1) + (l0 < l1));
     rank[f + 2] = static_cast<uint8_t>((l0 < l2) + (l1 < l2));
   }
+}
+
+// How much shorter the edge made by flipping coarse edge `c` of a 1:2 face would be, from
+// the coarse positions: the flipped edge joins the face's new vertex, taken at the midpoint
+// of its split half-edge `split`, and the far vertex of the face beyond (its apex when that
+// face is unsplit, else its new vertex, at its midpoint). With L the flipped edge's squared
+// length and E that of the edge, the class is 0 if 2L < E, 1 if L < E, 2 if L < 2E, else 3.
+// Meshes tend to have the shorter diagonal of a quad: classes 0 and 1 flip far more often.
+// Integers: twice the coordinates, below 2^25, so the sums stay below 2^54.
+inline int flipClass(const std::vector<uint32_t>& coarse, const int32_t* pos, int32_t c, int32_t split,
+                     int32_t beyond, int32_t beyondSplit) {
+  auto doubled = [&](int32_t h, int ax) {  // twice the midpoint of half-edge h
+    return int64_t{pos[3 * coarse[h] + ax]} + pos[3 * coarse[nextHalfEdge(h)] + ax];
+  };
+  int64_t flipped = 0, edge = 0;
+  for (int ax = 0; ax < 3; ++ax) {
+    const int64_t far = beyondSplit >= 0 ? doubled(beyondSplit, ax) : 2 * int64_t{pos[3 * coarse[prevHalfEdge(beyond)] + ax]};
+    const int64_t d = doubled(split, ax) - far;
+    const int64_t e = 2 * (int64_t{pos[3 * coarse[c] + ax]} - pos[3 * coarse[nextHalfEdge(c)] + ax]);
+    flipped += d * d;
+    edge += e * e;
+  }
+  return 2 * flipped < edge ? 0 : flipped < edge ? 1 : flipped < 2 * edge ? 2 : 3;
 }
 
 template <class Symbols>
@@ -259,7 +287,9 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       const uint32_t m13 = m[i2], m23 = m[i1];
       const int32_t s0 = emit(v3, m13, m23);  // v3->m13, m13->m23, m23->v3
       al[2 * i2] = s0, al[2 * i1 + 1] = s0 + 2;
-      if (symbols.diagonal(models.diagonal, v1, v2, m13, m23) == 0) {
+      // Diagonal v2-m13 is the shorter (at the midpoints) exactly when v2v3 is shorter than v1v3.
+      const int nearer = squaredLength(positions.data(), v2, v3) < squaredLength(positions.data(), v1, v3);
+      if (symbols.diagonal(models.diagonal[nearer], v1, v2, m13, m23) == 0) {
         const int32_t s1 = emit(v1, v2, m13), s2 = emit(m23, m13, v2);
         al[2 * i] = s1, al[2 * i2 + 1] = s1 + 2, al[2 * i1] = s2 + 2;
         link(s0 + 1, s2);
@@ -321,8 +351,19 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       edges[2 * k] = coarse[cands[k]];
       edges[2 * k + 1] = coarse[nextHalfEdge(cands[k])];
     }
-    if (!symbols.flip(models.flip[count - 1], edges, count)) continue;
-    const int32_t chosen = count == 1 || symbols.side(models.side, edges) ? cands[0] : cands[1];
+    int cls[2], unsplitBeyond = 0;
+    for (int k = 0; k < count; ++k) {
+      const int32_t beyond = topo.twin[cands[k]];
+      const int32_t gh = beyond - beyond % 3;  // first half-edge of the face beyond
+      const int32_t beyondSplit = mid[gh] >= 0 ? gh : mid[gh + 1] >= 0 ? gh + 1 : mid[gh + 2] >= 0 ? gh + 2 : -1;
+      cls[k] = flipClass(coarse, positions.data(), cands[k], static_cast<int32_t>(h0) + i, beyond, beyondSplit);
+      if (k == 0) unsplitBeyond = beyondSplit < 0;
+    }
+    BitModel& flipModel = count == 1 ? models.flipOne[cls[0] + 4 * unsplitBeyond]
+                                     : models.flipTwo[4 * std::min(cls[0], cls[1]) + std::max(cls[0], cls[1])];
+    if (!symbols.flip(flipModel, edges, count)) continue;
+    const int32_t chosen =
+        count == 1 || symbols.side(models.side[(cls[0] <= 1) + 2 * (cls[1] <= 1)], edges) ? cands[0] : cands[1];
     const size_t g = static_cast<size_t>(topo.twin[chosen]) / 3;
     const uint32_t a = coarse[chosen], b = coarse[nextHalfEdge(chosen)];
     const int64_t f1 = subFaceWith(f, a, b), f2 = subFaceWith(g, b, a);
