@@ -47,7 +47,7 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
         wavemesh::RefinementModels models;
         RandomSymbols symbols{&rng, percent};
         wavemesh::RefinedLevel refined;
-        ASSERT_TRUE(wavemesh::refine(mesh.indices, coarse, vertices, positions, models, symbols, &refined));
+        ASSERT_TRUE(wavemesh::refine(mesh.indices, coarse, vertices, positions, 14, models, symbols, &refined));
         const uint32_t fineVertices = vertices + static_cast<uint32_t>(refined.splitEdge.size() + refined.centreFace.size());
         wavemesh::Topology searched;
         // Random flips can make a non-manifold mesh (a flipped edge that already exists);

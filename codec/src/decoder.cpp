@@ -112,7 +112,7 @@ struct StreamDecoder::State {
     {
       RangeDecoder rc(conn->data, conn->size);
       DecoderSymbols symbols{rc};
-      if (!refine(triangles, topo, coarseVertices, positions, refinementModels, symbols, &refined))
+      if (!refine(triangles, topo, coarseVertices, positions, bits, refinementModels, symbols, &refined))
         return corrupt(k, "refinement exceeds the decoder limits or flips an edge that is not there");
     }
     if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)

@@ -276,7 +276,7 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
       RangeEncoder rc(&conn);
       EncoderSymbols symbols{rc, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine,
                              splits.size() == edgeCount(topo) && centres.size() == 0};
-      ok = refine(current, topo, coarseVertices, pos, refinementModels, symbols, &refined);
+      ok = refine(current, topo, coarseVertices, pos, bits, refinementModels, symbols, &refined);
       ok = ok && sameMesh(refined.triangles, w->decToGlobal, globalToFine, fineLocal, fineTopo);
       rc.finish();
     }

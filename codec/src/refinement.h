@@ -34,8 +34,9 @@ namespace wavemesh {
 
 struct RefinementModels {
   // Split-bit context: (edges of the face known, of which split) x length rank of the edge
-  // in its face x its rank in the face across (or a boundary edge).
-  static constexpr int kSplitContexts = 6 * 3 * 4;
+  // in its face x its rank in the face across (or a boundary edge) x whether it is at least
+  // as long as the level's mean edge (squaredLength, see LevelLengths).
+  static constexpr int kSplitContexts = 6 * 3 * 4 * 2;
   BitModel regular;
   BitModel split[kSplitContexts];
   BitModel centre;
@@ -58,8 +59,9 @@ struct RefinedLevel {
   bool regular = false;
 };
 
-// Refines `coarse` (with adjacency `topo`, `vertexCount` vertices). Returns false when the
-// finer mesh would exceed the decoder limits (corrupt stream).
+// Refines `coarse` (with adjacency `topo`, `vertexCount` vertices at `positions` on a
+// `bits`-bit grid, which the geometric contexts read). Returns false when the finer mesh
+// would exceed the decoder limits (corrupt stream).
 //
 // Symbols must provide:
 //   int regular(BitModel&)                 -- the regular flag
@@ -82,18 +84,34 @@ inline int64_t squaredLength(const int32_t* pos, uint32_t a, uint32_t b) {
   return s;
 }
 
-// Per half-edge h: how many edges of h's face are strictly shorter than h's edge (0, 1 or 2).
-inline void lengthRanks(const std::vector<uint32_t>& tri, const std::vector<int32_t>& positions, std::vector<uint8_t>* out) {
-  out->resize(tri.size());
-  uint8_t* rank = out->data();
+// The edge lengths of a coarse level, for the split contexts.
+struct LevelLengths {
+  std::vector<uint8_t> rank;  // per half-edge h: how many edges of h's face are strictly
+                              // shorter than h's edge (0, 1 or 2)
+  int shift = 0;              // squared lengths are compared shifted right by this, so that
+                              // their sum fits in 64 bits: max(0, 2 * bits - 30)
+  int64_t mean = 0;           // floor of the mean shifted squared length over all half-edges
+
+  bool longEdge(const int32_t* pos, uint32_t a, uint32_t b) const { return (squaredLength(pos, a, b) >> shift) >= mean; }
+};
+
+// Below 2^(2 bits + 2) each, shifted below 2^32, and summed over fewer than 2^29 half-edges.
+inline void levelLengths(const std::vector<uint32_t>& tri, const std::vector<int32_t>& positions, int bits, LevelLengths* out) {
+  out->rank.resize(tri.size());
+  out->shift = std::max(0, 2 * bits - 30);
+  uint8_t* rank = out->rank.data();
   const int32_t* pos = positions.data();
+  const int shift = out->shift;
+  uint64_t total = 0;
   for (size_t f = 0; f + 2 < tri.size(); f += 3) {
     const uint32_t a = tri[f], b = tri[f + 1], c = tri[f + 2];
     const int64_t l0 = squaredLength(pos, a, b), l1 = squaredLength(pos, b, c), l2 = squaredLength(pos, c, a);
     rank[f] = static_cast<uint8_t>((l1 < l0) + (l2 < l0));
     rank[f + 1] = static_cast<uint8_t>((l2 < l1) + (l0 < l1));
     rank[f + 2] = static_cast<uint8_t>((l0 < l2) + (l1 < l2));
+    total += static_cast<uint64_t>((l0 >> shift) + (l1 >> shift) + (l2 >> shift));
   }
+  out->mean = tri.empty() ? 0 : static_cast<int64_t>(total / tri.size());
 }
 
 // How much shorter the edge made by flipping coarse edge `c` of a 1:2 face would be, from
@@ -121,7 +139,8 @@ inline int flipClass(const std::vector<uint32_t>& coarse, const int32_t* pos, in
 
 template <class Symbols>
 bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
-            const std::vector<int32_t>& positions, RefinementModels& models, Symbols& symbols, RefinedLevel* out) {
+            const std::vector<int32_t>& positions, int bits, RefinementModels& models, Symbols& symbols,
+            RefinedLevel* out) {
   const size_t halfEdges = coarse.size();
   const int32_t* ctwin = topo.twin.data();
   // mid[h]: the new vertex on half-edge h's edge, or -1.
@@ -133,9 +152,9 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   const bool regular = out->regular;
 
   uint32_t next = vertexCount;
-  std::vector<uint8_t> rankStore;
-  if (!regular) lengthRanks(coarse, positions, &rankStore);
-  const uint8_t* rank = rankStore.data();
+  LevelLengths lengths;
+  if (!regular) levelLengths(coarse, positions, bits, &lengths);
+  const uint8_t* rank = lengths.rank.data();
   // Written in place (at most one entry per half-edge), trimmed after the loop: no branch on
   // the split bit, which is as unpredictable as the data.
   out->splitEdge.resize(halfEdges);
@@ -177,8 +196,10 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
           known += visited & split;
         }
         const int rankAcross = t < 0 ? 3 : rank[t];
-        const int ctx = ((decided * (decided + 1) / 2 + known) * 3 + rank[h]) * 4 + rankAcross;
-        bit = symbols.split(models.split[ctx], coarse[h], coarse[nextHalfEdge(h)]);
+        const uint32_t a = coarse[h], b = coarse[nextHalfEdge(h)];
+        const int ctx = (((decided * (decided + 1) / 2 + known) * 3 + rank[h]) * 4 + rankAcross) * 2 +
+                        lengths.longEdge(positions.data(), a, b);
+        bit = symbols.split(models.split[ctx], a, b);
       }
       if (bit && next >= kMaxVertices) return false;
       const int32_t m = static_cast<int32_t>(next);
