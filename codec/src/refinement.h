@@ -88,20 +88,21 @@ inline int64_t squaredLength(const int32_t* pos, uint32_t a, uint32_t b) {
 struct LevelLengths {
   std::vector<uint8_t> rank;  // per half-edge h: how many edges of h's face are strictly
                               // shorter than h's edge (0, 1 or 2)
-  int shift = 0;              // squared lengths are compared shifted right by this, so that
-                              // their sum fits in 64 bits: max(0, 2 * bits - 30)
-  int64_t mean = 0;           // floor of the mean shifted squared length over all half-edges
-
-  bool longEdge(const int32_t* pos, uint32_t a, uint32_t b) const { return (squaredLength(pos, a, b) >> shift) >= mean; }
+  // Squared lengths shifted right by max(0, 2 * bits - 30), so that they fit in 32 bits and
+  // their sum in 64, per half-edge; `mean` is the floor of their mean. Kept rather than
+  // recomputed where they are compared: the positions are read once, in face order.
+  std::vector<uint32_t> shifted;
+  int64_t mean = 0;
 };
 
 // Below 2^(2 bits + 2) each, shifted below 2^32, and summed over fewer than 2^29 half-edges.
 inline void levelLengths(const std::vector<uint32_t>& tri, const std::vector<int32_t>& positions, int bits, LevelLengths* out) {
   out->rank.resize(tri.size());
-  out->shift = std::max(0, 2 * bits - 30);
+  out->shifted.resize(tri.size());
+  const int shift = std::max(0, 2 * bits - 30);
   uint8_t* rank = out->rank.data();
+  uint32_t* shifted = out->shifted.data();
   const int32_t* pos = positions.data();
-  const int shift = out->shift;
   uint64_t total = 0;
   for (size_t f = 0; f + 2 < tri.size(); f += 3) {
     const uint32_t a = tri[f], b = tri[f + 1], c = tri[f + 2];
@@ -109,32 +110,31 @@ inline void levelLengths(const std::vector<uint32_t>& tri, const std::vector<int
     rank[f] = static_cast<uint8_t>((l1 < l0) + (l2 < l0));
     rank[f + 1] = static_cast<uint8_t>((l2 < l1) + (l0 < l1));
     rank[f + 2] = static_cast<uint8_t>((l0 < l2) + (l1 < l2));
-    total += static_cast<uint64_t>((l0 >> shift) + (l1 >> shift) + (l2 >> shift));
+    shifted[f] = static_cast<uint32_t>(l0 >> shift);
+    shifted[f + 1] = static_cast<uint32_t>(l1 >> shift);
+    shifted[f + 2] = static_cast<uint32_t>(l2 >> shift);
+    total += uint64_t{shifted[f]} + shifted[f + 1] + shifted[f + 2];
   }
   out->mean = tri.empty() ? 0 : static_cast<int64_t>(total / tri.size());
 }
 
-// How much shorter the edge made by flipping coarse edge `c` of a 1:2 face would be, from
-// the coarse positions: the flipped edge joins the face's new vertex, taken at the midpoint
-// of its split half-edge `split`, and the far vertex of the face beyond (its apex when that
-// face is unsplit, else its new vertex, at its midpoint). With L the flipped edge's squared
-// length and E that of the edge, the class is 0 if 2L < E, 1 if L < E, 2 if L < 2E, else 3.
-// Meshes tend to have the shorter diagonal of a quad: classes 0 and 1 flip far more often.
-// Integers: twice the coordinates, below 2^25, so the sums stay below 2^54.
-inline int flipClass(const std::vector<uint32_t>& coarse, const int32_t* pos, int32_t c, int32_t split,
-                     int32_t beyond, int32_t beyondSplit) {
-  auto doubled = [&](int32_t h, int ax) {  // twice the midpoint of half-edge h
-    return int64_t{pos[3 * coarse[h] + ax]} + pos[3 * coarse[nextHalfEdge(h)] + ax];
-  };
+// How much shorter the edge made by flipping a coarse edge (a, b) of a 1:2 face would be,
+// from the coarse positions: the flipped edge joins the face's new vertex, taken at the
+// midpoint of its split edge (m1, m2), and the far vertex of the face beyond, at (x + y) / 2:
+// its apex (x = y) when that face is unsplit, else its new vertex, at its edge's midpoint.
+// With L the flipped edge's squared length and E that of the edge, the class is 0 if
+// 2L < E, 1 if L < E, 2 if L < 2E, else 3. Meshes tend to have the shorter diagonal of a
+// quad: classes 0 and 1 flip far more often. Integers: twice the coordinates, below 2^25,
+// so the sums stay below 2^54. Branch-free: the classes are as unpredictable as the flips.
+inline int flipClass(const int32_t* pos, uint32_t m1, uint32_t m2, uint32_t x, uint32_t y, uint32_t a, uint32_t b) {
   int64_t flipped = 0, edge = 0;
   for (int ax = 0; ax < 3; ++ax) {
-    const int64_t far = beyondSplit >= 0 ? doubled(beyondSplit, ax) : 2 * int64_t{pos[3 * coarse[prevHalfEdge(beyond)] + ax]};
-    const int64_t d = doubled(split, ax) - far;
-    const int64_t e = 2 * (int64_t{pos[3 * coarse[c] + ax]} - pos[3 * coarse[nextHalfEdge(c)] + ax]);
+    const int64_t d = int64_t{pos[3 * m1 + ax]} + pos[3 * m2 + ax] - pos[3 * x + ax] - pos[3 * y + ax];
+    const int64_t e = 2 * (int64_t{pos[3 * a + ax]} - pos[3 * b + ax]);
     flipped += d * d;
     edge += e * e;
   }
-  return 2 * flipped < edge ? 0 : flipped < edge ? 1 : flipped < 2 * edge ? 2 : 3;
+  return (2 * flipped >= edge) + (flipped >= edge) + (flipped >= 2 * edge);
 }
 
 template <class Symbols>
@@ -155,6 +155,10 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   LevelLengths lengths;
   if (!regular) levelLengths(coarse, positions, bits, &lengths);
   const uint8_t* rank = lengths.rank.data();
+  // Locals, so that the compiler need not reload them after every symbol (the coder's stores
+  // could alias the vector's fields).
+  const uint32_t* shiftedLength = lengths.shifted.data();
+  const int64_t meanLength = lengths.mean;
   // Written in place (at most one entry per half-edge), trimmed after the loop: no branch on
   // the split bit, which is as unpredictable as the data.
   out->splitEdge.resize(halfEdges);
@@ -196,10 +200,9 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
           known += visited & split;
         }
         const int rankAcross = t < 0 ? 3 : rank[t];
-        const uint32_t a = coarse[h], b = coarse[nextHalfEdge(h)];
         const int ctx = (((decided * (decided + 1) / 2 + known) * 3 + rank[h]) * 4 + rankAcross) * 2 +
-                        lengths.longEdge(positions.data(), a, b);
-        bit = symbols.split(models.split[ctx], a, b);
+                        (shiftedLength[h] >= meanLength);
+        bit = symbols.split(models.split[ctx], coarse[h], coarse[nextHalfEdge(h)]);
       }
       if (bit && next >= kMaxVertices) return false;
       const int32_t m = static_cast<int32_t>(next);
@@ -308,8 +311,9 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       const uint32_t m13 = m[i2], m23 = m[i1];
       const int32_t s0 = emit(v3, m13, m23);  // v3->m13, m13->m23, m23->v3
       al[2 * i2] = s0, al[2 * i1 + 1] = s0 + 2;
-      // Diagonal v2-m13 is the shorter (at the midpoints) exactly when v2v3 is shorter than v1v3.
-      const int nearer = squaredLength(positions.data(), v2, v3) < squaredLength(positions.data(), v1, v3);
+      // Diagonal v2-m13 is the shorter (at the midpoints) exactly when v2v3 is shorter than
+      // v3v1, which is when v3v1 has the higher rank in the face (ties give equal ranks).
+      const int nearer = rank[f + i2] > rank[f + i1];
       if (symbols.diagonal(models.diagonal[nearer], v1, v2, m13, m23) == 0) {
         const int32_t s1 = emit(v1, v2, m13), s2 = emit(m23, m13, v2);
         al[2 * i] = s1, al[2 * i2 + 1] = s1 + 2, al[2 * i1] = s2 + 2;
@@ -373,12 +377,16 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       edges[2 * k + 1] = coarse[nextHalfEdge(cands[k])];
     }
     int cls[2], unsplitBeyond = 0;
+    const uint32_t m1 = coarse[h0 + i], m2 = coarse[h0 + (i + 1) % 3];  // this face's split edge
     for (int k = 0; k < count; ++k) {
       const int32_t beyond = topo.twin[cands[k]];
       const int32_t gh = beyond - beyond % 3;  // first half-edge of the face beyond
-      const int32_t beyondSplit = mid[gh] >= 0 ? gh : mid[gh + 1] >= 0 ? gh + 1 : mid[gh + 2] >= 0 ? gh + 2 : -1;
-      cls[k] = flipClass(coarse, positions.data(), cands[k], static_cast<int32_t>(h0) + i, beyond, beyondSplit);
-      if (k == 0) unsplitBeyond = beyondSplit < 0;
+      const bool split = splitCount[static_cast<size_t>(gh) / 3] != 0;  // then it has one split edge
+      const int j = mid[gh] >= 0 ? 0 : mid[gh + 1] >= 0 ? 1 : 2;
+      const uint32_t apex = coarse[prevHalfEdge(beyond)];
+      const uint32_t x = split ? coarse[gh + j] : apex, y = split ? coarse[gh + (j == 2 ? 0 : j + 1)] : apex;
+      cls[k] = flipClass(positions.data(), m1, m2, x, y, coarse[cands[k]], coarse[nextHalfEdge(cands[k])]);
+      if (k == 0) unsplitBeyond = !split;
     }
     BitModel& flipModel = count == 1 ? models.flipOne[cls[0] + 4 * unsplitBeyond]
                                      : models.flipTwo[4 * std::min(cls[0], cls[1]) + std::max(cls[0], cls[1])];
