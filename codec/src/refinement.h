@@ -41,12 +41,13 @@ struct RefinementModels {
   BitModel split[kSplitContexts];
   BitModel centre;
   BitModel diagonal[2];  // context: which quad diagonal joins a vertex to the nearer midpoint
-  // Flip contexts from the flip class of each candidate (flipClass()): with one candidate,
-  // its class and whether the face beyond is unsplit; with two, their classes (lower x 4 +
-  // higher); the side bit, which of the two would shorten its edge.
-  BitModel flipOne[8];
-  BitModel flipTwo[16];
-  BitModel side[4];
+  // Flip contexts from each candidate edge's length ranks in its two faces (their sum, 0..4:
+  // a quad's longer diagonal is the one flipped) and whether the face beyond is unsplit;
+  // with two candidates, (higher sum x 5 + lower sum) x 3 + unsplit faces beyond. The side
+  // bit: which candidate has the higher sum.
+  BitModel flipOne[10];
+  BitModel flipTwo[75];
+  BitModel side[3];
 };
 
 struct RefinedLevel {
@@ -116,25 +117,6 @@ inline void levelLengths(const std::vector<uint32_t>& tri, const std::vector<int
     total += uint64_t{shifted[f]} + shifted[f + 1] + shifted[f + 2];
   }
   out->mean = tri.empty() ? 0 : static_cast<int64_t>(total / tri.size());
-}
-
-// How much shorter the edge made by flipping a coarse edge (a, b) of a 1:2 face would be,
-// from the coarse positions: the flipped edge joins the face's new vertex, taken at the
-// midpoint of its split edge (m1, m2), and the far vertex of the face beyond, at (x + y) / 2:
-// its apex (x = y) when that face is unsplit, else its new vertex, at its edge's midpoint.
-// With L the flipped edge's squared length and E that of the edge, the class is 0 if
-// 2L < E, 1 if L < E, 2 if L < 2E, else 3. Meshes tend to have the shorter diagonal of a
-// quad: classes 0 and 1 flip far more often. Integers: twice the coordinates, below 2^25,
-// so the sums stay below 2^54. Branch-free: the classes are as unpredictable as the flips.
-inline int flipClass(const int32_t* pos, uint32_t m1, uint32_t m2, uint32_t x, uint32_t y, uint32_t a, uint32_t b) {
-  int64_t flipped = 0, edge = 0;
-  for (int ax = 0; ax < 3; ++ax) {
-    const int64_t d = int64_t{pos[3 * m1 + ax]} + pos[3 * m2 + ax] - pos[3 * x + ax] - pos[3 * y + ax];
-    const int64_t e = 2 * (int64_t{pos[3 * a + ax]} - pos[3 * b + ax]);
-    flipped += d * d;
-    edge += e * e;
-  }
-  return (2 * flipped >= edge) + (flipped >= edge) + (flipped >= 2 * edge);
 }
 
 template <class Symbols>
@@ -376,23 +358,19 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       edges[2 * k] = coarse[cands[k]];
       edges[2 * k + 1] = coarse[nextHalfEdge(cands[k])];
     }
-    int cls[2], unsplitBeyond = 0;
-    const uint32_t m1 = coarse[h0 + i], m2 = coarse[h0 + (i + 1) % 3];  // this face's split edge
+    int rankSum[2], unsplitBeyond[2];
     for (int k = 0; k < count; ++k) {
-      const int32_t beyond = topo.twin[cands[k]];
-      const int32_t gh = beyond - beyond % 3;  // first half-edge of the face beyond
-      const bool split = splitCount[static_cast<size_t>(gh) / 3] != 0;  // then it has one split edge
-      const int j = mid[gh] >= 0 ? 0 : mid[gh + 1] >= 0 ? 1 : 2;
-      const uint32_t apex = coarse[prevHalfEdge(beyond)];
-      const uint32_t x = split ? coarse[gh + j] : apex, y = split ? coarse[gh + (j == 2 ? 0 : j + 1)] : apex;
-      cls[k] = flipClass(positions.data(), m1, m2, x, y, coarse[cands[k]], coarse[nextHalfEdge(cands[k])]);
-      if (k == 0) unsplitBeyond = !split;
+      const int32_t t = topo.twin[cands[k]];
+      rankSum[k] = rank[cands[k]] + rank[t];
+      unsplitBeyond[k] = splitCount[static_cast<size_t>(t) / 3] == 0;
     }
-    BitModel& flipModel = count == 1 ? models.flipOne[cls[0] + 4 * unsplitBeyond]
-                                     : models.flipTwo[4 * std::min(cls[0], cls[1]) + std::max(cls[0], cls[1])];
+    BitModel& flipModel =
+        count == 1 ? models.flipOne[rankSum[0] * 2 + unsplitBeyond[0]]
+                   : models.flipTwo[(std::max(rankSum[0], rankSum[1]) * 5 + std::min(rankSum[0], rankSum[1])) * 3 +
+                                    unsplitBeyond[0] + unsplitBeyond[1]];
     if (!symbols.flip(flipModel, edges, count)) continue;
-    const int32_t chosen =
-        count == 1 || symbols.side(models.side[(cls[0] <= 1) + 2 * (cls[1] <= 1)], edges) ? cands[0] : cands[1];
+    const int sideContext = rankSum[0] > rankSum[1] ? 0 : rankSum[0] == rankSum[1] ? 1 : 2;
+    const int32_t chosen = count == 1 || symbols.side(models.side[sideContext], edges) ? cands[0] : cands[1];
     const size_t g = static_cast<size_t>(topo.twin[chosen]) / 3;
     const uint32_t a = coarse[chosen], b = coarse[nextHalfEdge(chosen)];
     const int64_t f1 = subFaceWith(f, a, b), f2 = subFaceWith(g, b, a);
