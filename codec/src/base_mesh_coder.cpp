@@ -1,5 +1,6 @@
 #include "base_mesh_coder.h"
 
+#include "edge_map.h"
 #include "entropy.h"
 
 namespace wavemesh {
@@ -10,7 +11,69 @@ struct BaseConnectivityModels {
   UIntModel distance;
 };
 struct BaseGeometryModels {
+  BitModel predicted;  // 1: from the base triangles (BasePredictions), 0: from the previous vertex
   SIntModel delta[3];
+};
+
+// The prediction of every base vertex from the triangle where it first appears, in the
+// order the decoder meets them: from the two known corners of that triangle, the
+// parallelogram across their edge when an earlier triangle holds the edge (else their
+// midpoint); from one known corner, that corner; from none, the previous vertex. A large
+// base (a mesh the pyramid could hardly simplify, like many CAD parts) then costs like a
+// single-rate mesh instead of like raw coordinates. `decoded` gives the positions known so
+// far; call next() once per vertex, in order, each after the previous one is decoded.
+class BasePredictions {
+ public:
+  BasePredictions(const std::vector<uint32_t>& tris, const std::vector<int32_t>& decoded)
+      : tris_(tris), pos_(decoded), third_(tris.size() / 2) {}
+
+  // The prediction of vertex `v` (the next new one), 3 coordinates.
+  void next(uint32_t v, int64_t* out) {
+    // The triangles up to the one where v first appears: their edges enter the map once all
+    // their corners are known.
+    while (corner_ < tris_.size() && tris_[corner_] < v) advanceCorner();
+    if (corner_ >= tris_.size()) {
+      previous(v, out);
+      return;
+    }
+    const size_t t = corner_ - corner_ % 3;
+    const int k = static_cast<int>(corner_ % 3);
+    const uint32_t a = tris_[t + (k + 1) % 3], b = tris_[t + (k + 2) % 3];
+    const bool knowA = a < v, knowB = b < v;
+    if (knowA && knowB) {
+      const uint32_t* x = third_.find(edgeKey(a, b));
+      for (int ax = 0; ax < 3; ++ax) {
+        const int64_t pa = pos_[3 * a + ax], pb = pos_[3 * b + ax];
+        out[ax] = x ? pa + pb - pos_[3 * size_t{*x} + ax] : (pa + pb) >> 1;
+      }
+    } else if (knowA || knowB) {
+      const uint32_t c = knowA ? a : b;
+      for (int ax = 0; ax < 3; ++ax) out[ax] = pos_[3 * c + ax];
+    } else {
+      previous(v, out);
+    }
+    advanceCorner();
+  }
+
+ private:
+  void previous(uint32_t v, int64_t* out) const {
+    for (int ax = 0; ax < 3; ++ax) out[ax] = v == 0 ? 0 : pos_[3 * size_t{v - 1} + ax];
+  }
+  // Past one corner; at the end of a triangle, its edges enter the map (first triangle wins).
+  void advanceCorner() {
+    ++corner_;
+    if (corner_ % 3 != 0) return;
+    const uint32_t* f = &tris_[corner_ - 3];
+    for (int i = 0; i < 3; ++i) {
+      const uint64_t key = edgeKey(f[i], f[(i + 1) % 3]);
+      if (!third_.contains(key)) third_.set(key, f[(i + 2) % 3]);
+    }
+  }
+
+  const std::vector<uint32_t>& tris_;
+  const std::vector<int32_t>& pos_;
+  EdgeMap third_;  // edge -> the opposite corner of the first triangle holding it
+  size_t corner_ = 0;
 };
 }  // namespace
 
@@ -62,37 +125,59 @@ bool decodeBaseConnectivity(const uint8_t* data, size_t size, uint32_t vertexCou
   return nextNew == vertexCount;
 }
 
-std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions) {
+namespace {
+std::vector<uint8_t> encodeBaseGeometryAs(bool predicted, const std::vector<int32_t>& positions,
+                                          const std::vector<uint32_t>& tris) {
   std::vector<uint8_t> out;
   RangeEncoder rc(&out);
   BaseGeometryModels m;
-  int32_t prev[3] = {0, 0, 0};
-  for (size_t i = 0; i < positions.size(); ++i) {
-    const int ax = static_cast<int>(i % 3);
-    m.delta[ax].encode(rc, positions[i] - prev[ax]);
-    prev[ax] = positions[i];
+  rc.encode(m.predicted, predicted);
+  BasePredictions predictions(tris, positions);
+  const uint32_t vertices = static_cast<uint32_t>(positions.size() / 3);
+  for (uint32_t v = 0; v < vertices; ++v) {
+    int64_t pred[3];
+    if (predicted) {
+      predictions.next(v, pred);
+    } else {
+      for (int ax = 0; ax < 3; ++ax) pred[ax] = v == 0 ? 0 : positions[3 * size_t{v - 1} + ax];
+    }
+    for (int ax = 0; ax < 3; ++ax) m.delta[ax].encode(rc, static_cast<int32_t>(positions[3 * size_t{v} + ax] - pred[ax]));
   }
   rc.finish();
   return out;
 }
+}  // namespace
+
+std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions, const std::vector<uint32_t>& tris) {
+  std::vector<uint8_t> fromPrevious = encodeBaseGeometryAs(false, positions, tris);
+  std::vector<uint8_t> fromTriangles = encodeBaseGeometryAs(true, positions, tris);
+  return fromTriangles.size() < fromPrevious.size() ? fromTriangles : fromPrevious;
+}
 
 bool decodeBaseGeometry(const uint8_t* data, size_t size, uint32_t vertexCount, int bits,
-                        std::vector<int32_t>* positions) {
-  if (uint64_t{vertexCount} * 3 > (uint64_t{size} + 16) * 8 * kDecisionsPerBit) return false;
+                        const std::vector<uint32_t>& tris, std::vector<int32_t>* positions) {
+  if (uint64_t{vertexCount} * 3 + 1 > (uint64_t{size} + 16) * 8 * kDecisionsPerBit) return false;
   RangeDecoder rc(data, size);
   BaseGeometryModels m;
   const int64_t maxq = (int64_t{1} << bits) - 1;
   positions->clear();
   positions->reserve(size_t{vertexCount} * 3);
-  int32_t prev[3] = {0, 0, 0};
-  for (size_t i = 0; i < size_t{vertexCount} * 3; ++i) {
-    const int ax = static_cast<int>(i % 3);
-    int32_t d;
-    if (!m.delta[ax].decode(rc, &d)) return false;
-    const int64_t v = int64_t{prev[ax]} + d;
-    if (v < 0 || v > maxq) return false;
-    prev[ax] = static_cast<int32_t>(v);
-    positions->push_back(prev[ax]);
+  const bool predicted = rc.decode(m.predicted) != 0;
+  BasePredictions predictions(tris, *positions);
+  for (uint32_t v = 0; v < vertexCount; ++v) {
+    int64_t pred[3];
+    if (predicted) {
+      predictions.next(v, pred);
+    } else {
+      for (int ax = 0; ax < 3; ++ax) pred[ax] = v == 0 ? 0 : (*positions)[3 * size_t{v - 1} + ax];
+    }
+    for (int ax = 0; ax < 3; ++ax) {
+      int32_t d;
+      if (!m.delta[ax].decode(rc, &d)) return false;
+      const int64_t x = pred[ax] + d;
+      if (x < 0 || x > maxq) return false;
+      positions->push_back(static_cast<int32_t>(x));
+    }
   }
   return true;
 }

@@ -1,7 +1,8 @@
 // The base (coarsest) mesh: triangles with vertices numbered by first appearance, each corner
-// coded as "the next new vertex" or as a backward distance to an earlier one; positions as
-// per-axis differences from the previous vertex. Any triangle list works, even a large base
-// (a mesh that could not be simplified much) stays cheap.
+// coded as "the next new vertex" or as a backward distance to an earlier one; positions
+// predicted from the triangle where each vertex first appears (or, when that codes smaller,
+// from the previous vertex). Any triangle list works, and a large base (a mesh that could
+// not be simplified much) stays cheap.
 #pragma once
 
 #include <cstddef>
@@ -17,9 +18,11 @@ std::vector<uint8_t> encodeBaseConnectivity(const std::vector<uint32_t>& tris);
 bool decodeBaseConnectivity(const uint8_t* data, size_t size, uint32_t vertexCount,
                             uint32_t triangleCount, std::vector<uint32_t>* tris);
 
-std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions);
+// `tris`: the base triangles, as decodeBaseConnectivity gives them. The encoder codes the
+// positions both ways (from the triangles, from the previous vertex) and keeps the smaller.
+std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions, const std::vector<uint32_t>& tris);
 // Fails when a decoded coordinate falls outside the grid of `bits` bits.
 bool decodeBaseGeometry(const uint8_t* data, size_t size, uint32_t vertexCount, int bits,
-                        std::vector<int32_t>* positions);
+                        const std::vector<uint32_t>& tris, std::vector<int32_t>* positions);
 
 }  // namespace wavemesh

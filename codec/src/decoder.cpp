@@ -89,7 +89,7 @@ struct StreamDecoder::State {
       if (!conn || !geom || !sideData) return corrupt(0, "missing base mesh sub-stream");
       if (!decodeBaseConnectivity(conn->data, conn->size, entry.vertices, entry.triangles, &triangles))
         return corrupt(0, "bad base mesh triangles");
-      if (!decodeBaseGeometry(geom->data, geom->size, entry.vertices, bits, &positions))
+      if (!decodeBaseGeometry(geom->data, geom->size, entry.vertices, bits, triangles, &positions))
         return corrupt(0, "bad base mesh positions");
       // The base mesh of a valid stream is manifold; a broken one only gives garbage, safely.
       if (header.levels.size() > 1) topology.build(triangles, entry.vertices, false);

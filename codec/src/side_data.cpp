@@ -12,12 +12,18 @@ struct SideModels {
   UIntModel count;
   UIntModel gap;
   UIntModel distance;
+  // Side triangles: the pattern of the repeated corner, the first id as a difference from the
+  // previous triangle's, the other id as a difference from the first. (Raw ids cost 3 log2 V
+  // bits a triangle; CAD exports have hundreds of degenerate slivers, along strips.)
+  BitModel pattern[3];
+  SIntModel first;
+  SIntModel second;
 };
 
-int bitsFor(uint32_t n) {  // bits to code a value below n
-  int b = 0;
-  while (b < 32 && (uint64_t{1} << b) < n) ++b;
-  return b;
+// A side triangle (a, a, b), (a, b, b), (a, b, a) or (a, a, a): pattern 0, 1, 2 or 3.
+int sidePattern(const uint32_t* t) {
+  if (t[0] == t[1]) return t[1] == t[2] ? 3 : 0;
+  return t[1] == t[2] ? 1 : 2;
 }
 
 }  // namespace
@@ -40,8 +46,17 @@ std::vector<uint8_t> encodeSideData(const SideData& side, int bits) {
   uint32_t outputVertices = 0;
   for (uint32_t v : side.sideTriangles) outputVertices = std::max(outputVertices, v + 1);
   m.count.encode(rc, outputVertices);
-  const int idBits = bitsFor(outputVertices);
-  for (uint32_t v : side.sideTriangles) rc.encodeRawBits(v, idBits);
+  int64_t previous = 0;
+  for (size_t t = 0; t < side.sideTriangles.size(); t += 3) {
+    const uint32_t* tri = &side.sideTriangles[t];
+    const int pattern = sidePattern(tri);
+    rc.encode(m.pattern[0], pattern >> 1);
+    rc.encode(m.pattern[1 + (pattern >> 1)], pattern & 1);
+    const uint32_t a = tri[0], b = pattern == 1 ? tri[1] : pattern == 2 ? tri[1] : tri[2];
+    m.first.encode(rc, static_cast<int32_t>(int64_t{a} - previous));
+    if (pattern != 3) m.second.encode(rc, static_cast<int32_t>(int64_t{b} - a));
+    previous = a;
+  }
   rc.finish();
   return out;
 }
@@ -76,12 +91,21 @@ bool decodeSideData(const uint8_t* data, size_t size, uint32_t decodedVertices, 
   if (!m.count.decode(rc, &triangles) || !m.count.decode(rc, &outputVertices)) return false;
   const uint64_t available = uint64_t{decodedVertices} - merges + extras;
   if (outputVertices > available || triangles > maxTriangles) return false;
-  const int idBits = bitsFor(outputVertices);
-  if (triangles > 0 && (outputVertices == 0 || uint64_t{triangles} * 3 * static_cast<uint64_t>(idBits) > uint64_t{size} * 8 + 64)) return false;
-  for (uint64_t i = 0; i < uint64_t{triangles} * 3; ++i) {
-    const uint32_t v = rc.decodeRawBits(idBits);
-    if (v >= outputVertices) return false;
-    side->sideTriangles.push_back(v);
+  // Each side triangle costs at least two modelled decisions.
+  if (triangles > 0 && (outputVertices == 0 || uint64_t{triangles} * 2 > maxDecisions)) return false;
+  int64_t previous = 0;
+  for (uint32_t t = 0; t < triangles; ++t) {
+    const int high = rc.decode(m.pattern[0]);
+    const int pattern = 2 * high + rc.decode(m.pattern[1 + high]);
+    int32_t da, db = 0;
+    if (!m.first.decode(rc, &da)) return false;
+    if (pattern != 3 && !m.second.decode(rc, &db)) return false;
+    const int64_t a = previous + da, b = a + db;
+    if (a < 0 || a >= outputVertices || b < 0 || b >= outputVertices) return false;
+    const uint32_t ua = static_cast<uint32_t>(a), ub = static_cast<uint32_t>(b);
+    const uint32_t tri[4][3] = {{ua, ua, ub}, {ua, ub, ub}, {ua, ub, ua}, {ua, ua, ua}};
+    side->sideTriangles.insert(side->sideTriangles.end(), tri[pattern], tri[pattern] + 3);
+    previous = a;
   }
   return true;
 }
