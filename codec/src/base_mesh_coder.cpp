@@ -7,8 +7,37 @@ namespace wavemesh {
 
 namespace {
 struct BaseConnectivityModels {
-  BitModel isNew[2];  // context: was the previous corner new?
+  BitModel cached;    // 1: the corners use the recent-vertex list (RecentVertices)
+  BitModel isNew[3][2];  // context: [corner in its triangle (0 without the list)][was the previous corner new?]
+  BitModel hit[3];    // with the list: the vertex is in it
+  UIntModel slot[3];  // with the list: its place in it
   UIntModel distance;
+};
+
+// The vertices of the last corners, most recent first, each once, at most kSize: a corner
+// of a large base mostly repeats a vertex of the last few triangles, which a place in this
+// list codes in 2 or 3 bits instead of a distance of log2 V.
+class RecentVertices {
+ public:
+  static constexpr int kSize = 8;
+  int find(uint32_t v) const {
+    for (int i = 0; i < count_; ++i)
+      if (ids_[i] == v) return i;
+    return -1;
+  }
+  int size() const { return count_; }
+  uint32_t at(int i) const { return ids_[i]; }
+  // v becomes the most recent.
+  void use(uint32_t v) {
+    int i = find(v);
+    if (i < 0) i = count_ < kSize ? count_++ : kSize - 1;
+    for (; i > 0; --i) ids_[i] = ids_[i - 1];
+    ids_[0] = v;
+  }
+
+ private:
+  uint32_t ids_[kSize] = {};
+  int count_ = 0;
 };
 struct BaseGeometryModels {
   BitModel predicted;  // 1: from the base triangles (BasePredictions), 0: from the previous vertex
@@ -77,49 +106,76 @@ class BasePredictions {
 };
 }  // namespace
 
-std::vector<uint8_t> encodeBaseConnectivity(const std::vector<uint32_t>& tris) {
+namespace {
+std::vector<uint8_t> encodeBaseConnectivityAs(bool cached, const std::vector<uint32_t>& tris) {
   std::vector<uint8_t> out;
   RangeEncoder rc(&out);
   BaseConnectivityModels m;
+  rc.encode(m.cached, cached);
+  RecentVertices recent;
   uint32_t nextNew = 0;
   int prevNew = 1;
-  for (uint32_t v : tris) {
+  for (size_t c = 0; c < tris.size(); ++c) {
+    const uint32_t v = tris[c];
+    const int k = cached ? static_cast<int>(c % 3) : 0;
     const int fresh = v == nextNew;
-    rc.encode(m.isNew[prevNew], fresh);
+    rc.encode(m.isNew[k][prevNew], fresh);
     if (fresh) {
       ++nextNew;
     } else {
-      m.distance.encode(rc, nextNew - 1 - v);
+      const int place = cached ? recent.find(v) : -1;
+      if (cached) rc.encode(m.hit[k], place >= 0);
+      if (place >= 0) {
+        m.slot[k].encode(rc, static_cast<uint32_t>(place));
+      } else {
+        m.distance.encode(rc, nextNew - 1 - v);
+      }
     }
+    if (cached) recent.use(v);
     prevNew = fresh;
   }
   rc.finish();
   return out;
+}
+}  // namespace
+
+std::vector<uint8_t> encodeBaseConnectivity(const std::vector<uint32_t>& tris) {
+  std::vector<uint8_t> plain = encodeBaseConnectivityAs(false, tris);
+  std::vector<uint8_t> cached = encodeBaseConnectivityAs(true, tris);
+  return cached.size() < plain.size() ? cached : plain;
 }
 
 bool decodeBaseConnectivity(const uint8_t* data, size_t size, uint32_t vertexCount,
                             uint32_t triangleCount, std::vector<uint32_t>* tris) {
   // Every corner costs at least one modelled decision, and a decision at least 1/1000 bit
   // (the models never go beyond 65488/65536): a count the bytes cannot hold is corrupt.
-  if (uint64_t{triangleCount} * 3 > (uint64_t{size} + 16) * 8 * kDecisionsPerBit) return false;
+  if (uint64_t{triangleCount} * 3 + 1 > (uint64_t{size} + 16) * 8 * kDecisionsPerBit) return false;
   RangeDecoder rc(data, size);
   BaseConnectivityModels m;
   tris->clear();
   tris->reserve(size_t{triangleCount} * 3);
+  const bool cached = rc.decode(m.cached) != 0;
+  RecentVertices recent;
   uint32_t nextNew = 0;
   int prevNew = 1;
-  for (size_t i = 0; i < size_t{triangleCount} * 3; ++i) {
-    const int fresh = rc.decode(m.isNew[prevNew]);
+  for (size_t c = 0; c < size_t{triangleCount} * 3; ++c) {
+    const int k = cached ? static_cast<int>(c % 3) : 0;
+    const int fresh = rc.decode(m.isNew[k][prevNew]);
     uint32_t v;
     if (fresh) {
       if (nextNew >= vertexCount) return false;
       v = nextNew++;
+    } else if (cached && rc.decode(m.hit[k])) {
+      uint32_t place;
+      if (!m.slot[k].decode(rc, &place) || place >= static_cast<uint32_t>(recent.size())) return false;
+      v = recent.at(static_cast<int>(place));
     } else {
       uint32_t d;
       if (!m.distance.decode(rc, &d) || d >= nextNew) return false;
       v = nextNew - 1 - d;
     }
     tris->push_back(v);
+    if (cached) recent.use(v);
     prevNew = fresh;
   }
   return nextNew == vertexCount;
