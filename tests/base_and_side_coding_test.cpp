@@ -1,0 +1,123 @@
+// The base mesh and the side data each have two codings since stream version 4 (a list of
+// recent vertices or not, positions predicted from the base triangles or from the previous
+// vertex; side triangles by pattern and id differences). The encoder picks per payload, so
+// both ways of each must round-trip exactly: checked on generated bases chosen so that every
+// mode occurs, which the test verifies by reading each payload's first decision.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "../codec/src/base_mesh_coder.h"
+#include "../codec/src/entropy.h"
+#include "../codec/src/side_data.h"
+#include "mesh_generators.h"
+
+namespace {
+
+// Vertices renumbered by first appearance, as the base coding requires; positions follow.
+void numberByFirstAppearance(const wavemesh::Mesh& mesh, int bits, std::vector<uint32_t>* tris,
+                             std::vector<int32_t>* positions) {
+  std::vector<int64_t> id(mesh.vertexCount(), -1);
+  float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]);
+    hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
+  }
+  const double maxq = static_cast<double>((1 << bits) - 1);
+  tris->clear();
+  positions->clear();
+  for (uint32_t v : mesh.indices) {
+    if (id[v] < 0) {
+      id[v] = static_cast<int64_t>(positions->size() / 3);
+      for (int ax = 0; ax < 3; ++ax) {
+        const double extent = hi[ax] > lo[ax] ? hi[ax] - lo[ax] : 1.0;
+        positions->push_back(static_cast<int32_t>((mesh.positions[3 * v + ax] - lo[ax]) / extent * maxq + 0.5));
+      }
+    }
+    tris->push_back(static_cast<uint32_t>(id[v]));
+  }
+}
+
+// The first decision of a payload: the mode bit of both base codings.
+int modeBit(const std::vector<uint8_t>& payload) {
+  wavemesh::RangeDecoder rc(payload.data(), payload.size());
+  wavemesh::BitModel model;
+  return rc.decode(model);
+}
+
+TEST(BaseCoding, BothCodingsRoundTrip) {
+  const std::vector<wavemesh::Mesh> bases = {
+      wavemesh_test::triangleSoup(1, 7),  // one triangle: nothing to gain, the plain codings
+      wavemesh_test::triangleSoup(300, 11),
+      wavemesh_test::openGrid(30, 20),
+      wavemesh_test::randomIrregular(2000, 5),
+      wavemesh_test::loopSubdividedIcosahedron(2),
+  };
+  int connectivityModes[2] = {0, 0}, geometryModes[2] = {0, 0};
+  for (size_t i = 0; i < bases.size(); ++i) {
+    SCOPED_TRACE("base " + std::to_string(i));
+    for (int bits : {8, 14, 24}) {
+      std::vector<uint32_t> tris;
+      std::vector<int32_t> positions;
+      numberByFirstAppearance(bases[i], bits, &tris, &positions);
+      const uint32_t vertices = static_cast<uint32_t>(positions.size() / 3);
+      const uint32_t triangles = static_cast<uint32_t>(tris.size() / 3);
+
+      const std::vector<uint8_t> connectivity = wavemesh::encodeBaseConnectivity(tris);
+      std::vector<uint32_t> decodedTris;
+      ASSERT_TRUE(wavemesh::decodeBaseConnectivity(connectivity.data(), connectivity.size(), vertices, triangles,
+                                                   &decodedTris));
+      EXPECT_EQ(decodedTris, tris);
+      ++connectivityModes[modeBit(connectivity)];
+
+      const std::vector<uint8_t> geometry = wavemesh::encodeBaseGeometry(positions, tris);
+      std::vector<int32_t> decodedPositions;
+      ASSERT_TRUE(wavemesh::decodeBaseGeometry(geometry.data(), geometry.size(), vertices, bits, tris,
+                                               &decodedPositions));
+      EXPECT_EQ(decodedPositions, positions);
+      ++geometryModes[modeBit(geometry)];
+
+    }
+  }
+  // Every mode was exercised (the test data would otherwise prove nothing about one of them).
+  EXPECT_GT(connectivityModes[0], 0);
+  EXPECT_GT(connectivityModes[1], 0);
+  EXPECT_GT(geometryModes[0], 0);
+  EXPECT_GT(geometryModes[1], 0);
+}
+
+TEST(SideCoding, SideTrianglesOfEveryPatternRoundTrip) {
+  std::mt19937 rng(20261212);
+  for (uint32_t outputVertices : {1u, 2u, 50u, 100000u}) {
+    SCOPED_TRACE("output vertices " + std::to_string(outputVertices));
+    wavemesh::SideData side;
+    std::uniform_int_distribution<uint32_t> id(0, outputVertices - 1);
+    uint32_t last = 0;
+    for (int t = 0; t < 400; ++t) {
+      // Mostly near the previous triangle, as CAD slivers are, sometimes anywhere.
+      const uint32_t a = t % 7 == 0 ? id(rng) : std::min(outputVertices - 1, last + id(rng) % 4);
+      const uint32_t b = std::min(outputVertices - 1, a + id(rng) % 3);
+      last = a;
+      switch (t % 4) {
+        case 0: side.sideTriangles.insert(side.sideTriangles.end(), {a, a, b}); break;
+        case 1: side.sideTriangles.insert(side.sideTriangles.end(), {a, b, b}); break;
+        case 2: side.sideTriangles.insert(side.sideTriangles.end(), {a, b, a}); break;
+        default: side.sideTriangles.insert(side.sideTriangles.end(), {a, a, a}); break;
+      }
+    }
+    uint32_t used = 0;
+    for (uint32_t v : side.sideTriangles) used = std::max(used, v + 1);
+    const std::vector<uint8_t> payload = wavemesh::encodeSideData(side, 12);
+    wavemesh::SideData decoded;
+    ASSERT_TRUE(wavemesh::decodeSideData(payload.data(), payload.size(), used, 400, 12, &decoded));
+    EXPECT_EQ(decoded.sideTriangles, side.sideTriangles);
+    EXPECT_TRUE(decoded.mergeCopy.empty());
+    // Fewer side triangles allowed than coded: refused.
+    EXPECT_FALSE(wavemesh::decodeSideData(payload.data(), payload.size(), used, 399, 12, &decoded));
+  }
+}
+
+}  // namespace
