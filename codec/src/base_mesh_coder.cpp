@@ -50,14 +50,20 @@ struct BaseGeometryModels {
 // midpoint); from one known corner, that corner; from none, the previous vertex. A large
 // base (a mesh the pyramid could hardly simplify, like many CAD parts) then costs like a
 // single-rate mesh instead of like raw coordinates. `decoded` gives the positions known so
-// far; call next() once per vertex, in order, each after the previous one is decoded.
+// far; call next() once per vertex, in order, each after the previous one is decoded. With
+// `fromTriangles` false every prediction is the previous vertex. Encoder and decoder both
+// predict through this class.
 class BasePredictions {
  public:
-  BasePredictions(const std::vector<uint32_t>& tris, const std::vector<int32_t>& decoded)
-      : tris_(tris), pos_(decoded), third_(tris.size() / 2) {}
+  BasePredictions(bool fromTriangles, const std::vector<uint32_t>& tris, const std::vector<int32_t>& decoded)
+      : fromTriangles_(fromTriangles), tris_(tris), pos_(decoded), third_(fromTriangles ? tris.size() / 2 : 0) {}
 
   // The prediction of vertex `v` (the next new one), 3 coordinates.
   void next(uint32_t v, int64_t* out) {
+    if (!fromTriangles_) {
+      previous(v, out);
+      return;
+    }
     // The triangles up to the one where v first appears: their edges enter the map once all
     // their corners are known.
     while (corner_ < tris_.size() && tris_[corner_] < v) advanceCorner();
@@ -99,6 +105,7 @@ class BasePredictions {
     }
   }
 
+  const bool fromTriangles_;
   const std::vector<uint32_t>& tris_;
   const std::vector<int32_t>& pos_;
   EdgeMap third_;  // edge -> the opposite corner of the first triangle holding it
@@ -188,15 +195,11 @@ std::vector<uint8_t> encodeBaseGeometryAs(bool predicted, const std::vector<int3
   RangeEncoder rc(&out);
   BaseGeometryModels m;
   rc.encode(m.predicted, predicted);
-  BasePredictions predictions(tris, positions);
+  BasePredictions predictions(predicted, tris, positions);
   const uint32_t vertices = static_cast<uint32_t>(positions.size() / 3);
   for (uint32_t v = 0; v < vertices; ++v) {
     int64_t pred[3];
-    if (predicted) {
-      predictions.next(v, pred);
-    } else {
-      for (int ax = 0; ax < 3; ++ax) pred[ax] = v == 0 ? 0 : positions[3 * size_t{v - 1} + ax];
-    }
+    predictions.next(v, pred);
     for (int ax = 0; ax < 3; ++ax) m.delta[ax].encode(rc, static_cast<int32_t>(positions[3 * size_t{v} + ax] - pred[ax]));
   }
   rc.finish();
@@ -219,14 +222,10 @@ bool decodeBaseGeometry(const uint8_t* data, size_t size, uint32_t vertexCount, 
   positions->clear();
   positions->reserve(size_t{vertexCount} * 3);
   const bool predicted = rc.decode(m.predicted) != 0;
-  BasePredictions predictions(tris, *positions);
+  BasePredictions predictions(predicted, tris, *positions);
   for (uint32_t v = 0; v < vertexCount; ++v) {
     int64_t pred[3];
-    if (predicted) {
-      predictions.next(v, pred);
-    } else {
-      for (int ax = 0; ax < 3; ++ax) pred[ax] = v == 0 ? 0 : (*positions)[3 * size_t{v - 1} + ax];
-    }
+    predictions.next(v, pred);
     for (int ax = 0; ax < 3; ++ax) {
       int32_t d;
       if (!m.delta[ax].decode(rc, &d)) return false;

@@ -52,7 +52,7 @@ std::vector<uint8_t> encodeSideData(const SideData& side, int bits) {
     const int pattern = sidePattern(tri);
     rc.encode(m.pattern[0], pattern >> 1);
     rc.encode(m.pattern[1 + (pattern >> 1)], pattern & 1);
-    const uint32_t a = tri[0], b = pattern == 1 ? tri[1] : pattern == 2 ? tri[1] : tri[2];
+    const uint32_t a = tri[0], b = pattern == 0 ? tri[2] : tri[1];  // b unused for pattern 3
     m.first.encode(rc, static_cast<int32_t>(int64_t{a} - previous));
     if (pattern != 3) m.second.encode(rc, static_cast<int32_t>(int64_t{b} - a));
     previous = a;
