@@ -202,7 +202,7 @@ struct SIntModel {
 class BitCost {
  public:
   void encode(BitModel& m, int bit) {
-    total += table()[(bit ? 65536 - m.p0 : m.p0) >> 6];
+    total += costs_[(bit ? 65536 - m.p0 : m.p0) >> 6];
     m.update(bit);
   }
   void encodeRaw(int) { total += 256; }
@@ -210,6 +210,7 @@ class BitCost {
 
  private:
   static const uint16_t* table();  // -256 log2(p / 1024) for p in 1/1024
+  const uint16_t* costs_ = table();  // looked up once, not per decision
 };
 
 template <class Coder>
