@@ -17,6 +17,11 @@ constexpr size_t kSearchSample = 256;  // vertices the encoder's predictor choic
 // smaller, horse decodes 4.5 % slower, 1.44 to 1.46 times Draco cl10).
 constexpr uint64_t kDecodeWorkCharge = 40;
 constexpr uint64_t kBlendChargePerVertex = 128;  // in 1/256 bit, BitCost's unit
+// Quarter units: 1/8 bit per vertex. They decode 4 to 5 % slower than whole units (horse,
+// bunny-34834, on every level), enough to take horse past 1.5 times Draco's decoding time;
+// at 1/8 bit they go where they save most (fandisk 2.3 %, face at 10 bits 5 %) and horse
+// keeps whole units (spec/compression-choices.md, version 5).
+constexpr uint64_t kFractionChargePerVertex = 32;
 
 // a / b rounded down, for b > 0. Without a branch on the sign of a: the signs of the values
 // divided here are as unpredictable as the data, and a mispredicted branch cost more than
@@ -115,6 +120,7 @@ std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int
 // Coarse-mesh prediction of every new vertex, 3 per vertex in new-vertex order, each with
 // the stencil of its edge class (classStencil[edgeClass]). Edge vertices: the midpoint, the
 // butterfly or the Hermite midpoint of their edge; centres: the centroid of their face.
+template <int f>
 void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, const std::vector<int64_t>& areas,
                        const std::vector<ResidualContext>& contexts, const int* classStencil, std::vector<int32_t>* out) {
   const std::vector<uint32_t>& tri = g.coarse;
@@ -138,7 +144,7 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
         for (int ax = 0; ax < 3; ++ax) {
           const int64_t s = 8 * (int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) + 2 * (int64_t{pos[3 * c + ax]} + pos[3 * d + ax]) -
                             (int64_t{pos[3 * w[0] + ax]} + pos[3 * w[1] + ax] + pos[3 * w[2] + ax] + pos[3 * w[3] + ax]);
-          p[ax] = static_cast<int32_t>(floorShift(s + 8, 4));
+          p[ax] = static_cast<int32_t>(floorShift(s + (8 >> f), 4 - f));
         }
         continue;
       }
@@ -163,16 +169,16 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
         }
       }
       for (int ax = 0; ax < 3; ++ax)
-        p[ax] = static_cast<int32_t>(floorShift(64 * (int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) + e[ax] + 64, 7));
+        p[ax] = static_cast<int32_t>(floorShift(64 * (int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) + e[ax] + (64 >> f), 7 - f));
       continue;
     }
-    for (int ax = 0; ax < 3; ++ax) p[ax] = static_cast<int32_t>(floorShift(int64_t{pos[3 * a + ax]} + pos[3 * b + ax], 1));
+    for (int ax = 0; ax < 3; ++ax) p[ax] = static_cast<int32_t>(floorShift((int64_t{pos[3 * a + ax]} + pos[3 * b + ax]) << f, 1));
   }
   for (size_t k = 0; k < g.level.centreFace.size(); ++k) {
-    const uint32_t* f = &tri[3 * g.level.centreFace[k]];
+    const uint32_t* v = &tri[3 * g.level.centreFace[k]];
     int32_t* p = &(*out)[3 * (splitEdge.size() + k)];
     for (int ax = 0; ax < 3; ++ax)
-      p[ax] = static_cast<int32_t>(floorDiv(int64_t{pos[3 * f[0] + ax]} + pos[3 * f[1] + ax] + pos[3 * f[2] + ax] + 1, 3));
+      p[ax] = static_cast<int32_t>(floorDiv(((int64_t{pos[3 * v[0] + ax]} + pos[3 * v[1] + ax] + pos[3 * v[2] + ax]) << f) + 1, 3));
   }
 }
 
@@ -199,6 +205,7 @@ bool mean(const int64_t* sum, int64_t count, int64_t* out) {
 
 // Sum and count of the fine neighbours of edge vertex m (id firstNew + k), those not known
 // yet (new vertices from m on) standing in with their coarse prediction.
+template <int f>
 uint32_t neighbourSum(const FineRings& rings, const std::vector<int32_t>& pos, const std::vector<int32_t>& coarse,
                       uint32_t firstNew, size_t k, int64_t* sum) {
   const uint32_t m = firstNew + static_cast<uint32_t>(k);
@@ -206,14 +213,17 @@ uint32_t neighbourSum(const FineRings& rings, const std::vector<int32_t>& pos, c
   const uint32_t* ring = rings.neighbours(k);
   for (uint32_t i = 0; i < count; ++i) {
     const uint32_t v = ring[i];
-    const int32_t* p = v < m ? &pos[3 * size_t{v}] : &coarse[3 * size_t{v - firstNew}];
-    for (int ax = 0; ax < 3; ++ax) sum[ax] += p[ax];
+    if (v < m)
+      for (int ax = 0; ax < 3; ++ax) sum[ax] += int64_t{pos[3 * size_t{v} + ax]} << f;
+    else
+      for (int ax = 0; ax < 3; ++ax) sum[ax] += coarse[3 * size_t{v - firstNew} + ax];
   }
   return count;
 }
 
 // Mean of the fine parallelograms around new vertex m over known vertices (< m). False if
 // there is none.
+template <int f>
 bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t m, int64_t* out) {
   const std::vector<uint32_t>& tri = g.level.triangles;
   int64_t sum[3] = {0, 0, 0};
@@ -224,7 +234,7 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
     if (t < 0 || p >= m || q >= m) return;
     const uint32_t r = tri[prevHalfEdge(t)];
     if (r >= m) return;
-    for (int ax = 0; ax < 3; ++ax) sum[ax] += int64_t{pos[3 * p + ax]} + pos[3 * q + ax] - pos[3 * r + ax];
+    for (int ax = 0; ax < 3; ++ax) sum[ax] += (int64_t{pos[3 * p + ax]} + pos[3 * q + ax] - pos[3 * r + ax]) << f;
     ++count;
   });
   return mean(sum, count, out);
@@ -233,6 +243,7 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
 // Prediction of new vertex k (id firstNew + k) under fine `rule` and `correction`, clamped
 // to the grid. `coarse` holds the coarse (stencil) predictions, so a vertex decoded before
 // k has the residual pos - coarse; `context` is k's residual context (its coarse normal).
+template <int f>
 void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t firstNew, size_t k, int rule,
              int correction, const std::vector<int32_t>& coarse,
              const FineRings& rings, const ResidualContext& context, int32_t* out) {
@@ -240,7 +251,7 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
   const bool edgeVertex = k < g.level.splitEdge.size();
   if (edgeVertex && rule == kParallelogram) {
     int64_t q[3];
-    if (parallelogram(g, pos, firstNew + static_cast<uint32_t>(k), q))
+    if (parallelogram<f>(g, pos, firstNew + static_cast<uint32_t>(k), q))
       for (int ax = 0; ax < 3; ++ax) p[ax] = q[ax];
   }
   if (edgeVertex && rule == kBlend) {
@@ -250,7 +261,7 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
     // rounded in 2^-16 (one division). The neighbours decoded before the vertex count at
     // their position, the others at their coarse prediction (neighbourSum).
     int64_t sum[3] = {0, 0, 0};
-    const uint32_t count = neighbourSum(rings, pos, coarse, firstNew, k, sum);
+    const uint32_t count = neighbourSum<f>(rings, pos, coarse, firstNew, k, sum);
     if (count > 0) {
       // d = c - p = (sum - count p) / count, the division by count as a multiplication by
       // 2^20 / count rounded (one 32-bit division instead of three 64-bit ones).
@@ -276,13 +287,13 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
       if (v < 0 || static_cast<uint32_t>(v) - firstNew >= k) continue;
       const int32_t* decoded = &pos[3 * static_cast<size_t>(v)];
       const int32_t* predicted = &coarse[3 * static_cast<size_t>(v - firstNew)];
-      for (int ax = 0; ax < 3; ++ax) sum[ax] += decoded[ax] - predicted[ax];  // its residual
+      for (int ax = 0; ax < 3; ++ax) sum[ax] += (int64_t{decoded[ax]} << f) - predicted[ax];  // its residual
       ++count;
     }
     if (count > 0)
       for (int ax = 0; ax < 3; ++ax) p[ax] += floorDiv(sum[ax], count << correction);
   }
-  const int64_t maxq = (int64_t{1} << g.bits) - 1;
+  const int64_t maxq = ((int64_t{1} << g.bits) - 1) << f;
   for (int ax = 0; ax < 3; ++ax) out[ax] = static_cast<int32_t>(std::clamp<int64_t>(p[ax], 0, maxq));
 }
 
@@ -300,9 +311,9 @@ int64_t linkedPrediction(const ResidualContext& c, int link, int64_t rb, int64_t
 
 // Activity class of a coded value from the values of the same vertex coded before it: none
 // for the first along-surface one, the first's bit length for the second, the larger of the
-// two for the normal-most one; capped.
-int activity(int role, int64_t c1, int64_t c2) {
-  const uint64_t m = role == 1 ? 0 : role == 2 ? std::llabs(c1) : std::max(std::llabs(c1), std::llabs(c2));
+// two for the normal-most one, in grid units (values in 2^-f units); capped.
+int activity(int role, int64_t c1, int64_t c2, int f) {
+  const uint64_t m = (role == 1 ? 0 : role == 2 ? std::llabs(c1) : std::max(std::llabs(c1), std::llabs(c2))) >> f;
   return std::min(bitLength(m), GeometryModels::kActivityClasses - 1);
 }
 
@@ -338,15 +349,56 @@ LevelChoice readChoice(RangeDecoder& rc, GeometryModels& m, int cl) {
   return ch;
 }
 
+// A coded value x in 2^-f units (f = 0 or 2), whose residue x mod 2^f the decoder knows
+// from the prediction. For f = 0 or residue 0: x / 2^f through the SIntModel. Else x, with
+// residue 3 negated to residue 1 (mirror), is 4 j + residue for an integer j: the sign of
+// j (residueSign[0] for residue 2, [1] for residue 1), then j or -j - 1 through the
+// SIntModel's magnitude. In class 1 the nearest candidates are +1/4 and -3/4 of a unit; no
+// zero flag, since x cannot be 0.
+template <class Coder>
+void codeValue(Coder& coder, SIntModel& m, BitModel* residueSign, int64_t x, int f) {
+  int residue = static_cast<int>(x & ((1 << f) - 1));
+  if (residue == 0) {
+    m.binarise(coder, static_cast<int32_t>(x >> f));
+    return;
+  }
+  if (residue == 3) x = -x, residue = 1;
+  const int64_t j = (x - residue) >> 2;
+  coder.encode(residueSign[residue == 2 ? 0 : 1], j < 0);
+  m.magnitude.binarise(coder, static_cast<uint32_t>(j < 0 ? -j - 1 : j));
+}
+
+// The decoder's codeValue, `residue` being x mod 2^f. False on a corrupt value.
+inline bool decodeValue(RangeDecoder& rc, SIntModel& m, BitModel* residueSign, int residue, int f, int32_t* x) {
+  if (residue == 0) {
+    if (!m.decode(rc, x)) return false;
+    if (f != 0) {
+      if (*x > (1 << 28) || *x < -(1 << 28)) return false;
+      *x *= 4;
+    }
+    return true;
+  }
+  const bool mirror = residue == 3;
+  const int r = mirror ? 1 : residue;
+  const int negative = rc.decodeUnpredictable(residueSign[r == 2 ? 0 : 1]);
+  uint32_t u;
+  if (!m.magnitude.decode(rc, &u) || u > (1u << 28)) return false;
+  const int32_t v = 4 * (negative ? -static_cast<int32_t>(u) - 1 : static_cast<int32_t>(u)) + r;
+  *x = mirror ? -v : v;
+  return true;
+}
+
 // Codes the residual r (by axis) of one vertex: the along-surface values, then the
 // normal-most one, each with the models of its role and activity. Coder: a RangeEncoder, or
 // a BitCost for the encoder's estimates.
 template <class Coder>
-void encodeResidual(Coder& coder, GeometryModels& models, const ResidualContext& c, int link, const int32_t* r) {
+void encodeResidual(Coder& coder, GeometryModels& models, const ResidualContext& c, int link, int f, const int32_t* r) {
   int64_t coded[3];
   codedResidual(c, link, r, coded);
-  for (int role : {1, 2, 0})
-    models.residual[role][activity(role, coded[1], coded[2])].binarise(coder, static_cast<int32_t>(coded[role]));
+  for (int role : {1, 2, 0}) {
+    const int a = activity(role, coded[1], coded[2], f);
+    codeValue(coder, models.residual[role][a], models.residueSign[role][a], coded[role], f);
+  }
 }
 
 // True if faces of area vectors u and v (each scaled below 2^13, so that the products below
@@ -363,33 +415,38 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
   std::vector<ResidualContext> out;
   out.reserve(g.level.splitEdge.size() + g.level.centreFace.size());
   auto make = [&](const int64_t* n) {
+    // The normal-most axis (ties to the lower axis) and the normal scaled below 2^15, from
+    // one pass over the magnitudes (the largest of them is also scaleBelow's).
+    const uint64_t m0 = static_cast<uint64_t>(std::llabs(n[0])), m1 = static_cast<uint64_t>(std::llabs(n[1])),
+                   m2 = static_cast<uint64_t>(std::llabs(n[2]));
+    const bool y = m1 > m0;
+    const uint64_t m01 = y ? m1 : m0;
+    const bool z = m2 > m01;
+    const int axis = z ? 2 : y ? 1 : 0;
+    static constexpr uint8_t kNext[3] = {1, 2, 0}, kAfter[3] = {2, 0, 1};
     ResidualContext rc;
     rc.edgeClass = 0;
-    int axis = 0;
-    for (int ax = 1; ax < 3; ++ax)
-      if (std::llabs(n[ax]) > std::llabs(n[axis])) axis = ax;
     rc.order[0] = static_cast<uint8_t>(axis);
+    rc.order[1] = kNext[axis];
+    rc.order[2] = kAfter[axis];
     rc.flip = n[axis] < 0;
-    rc.order[1] = static_cast<uint8_t>((axis + 1) % 3);
-    rc.order[2] = static_cast<uint8_t>((axis + 2) % 3);
-    int64_t scaled[3] = {n[0], n[1], n[2]};
-    scaleBelow(scaled, 15);
-    for (int ax = 0; ax < 3; ++ax) rc.normal[ax] = static_cast<int32_t>(scaled[ax]);
+    const int shift = std::max(0, bitLength(z ? m2 : m01) - 15);
+    for (int ax = 0; ax < 3; ++ax) rc.normal[ax] = static_cast<int32_t>(shiftTowardsZero(n[ax], shift));
     return rc;
   };
   for (int32_t h : g.level.splitEdge) {
     // The edge's normal n: the area vectors of its one or two faces.
-    const size_t f1 = 3 * static_cast<size_t>(h / 3);
+    const size_t f1 = 3 * (static_cast<uint32_t>(h) / 3);
     const int32_t t = g.coarseTopo.twin[h];
     int64_t n[3] = {areas[f1], areas[f1 + 1], areas[f1 + 2]};
     if (t >= 0)
-      for (int ax = 0; ax < 3; ++ax) n[ax] += areas[3 * static_cast<size_t>(t / 3) + ax];
+      for (int ax = 0; ax < 3; ++ax) n[ax] += areas[3 * (static_cast<uint32_t>(t) / 3) + ax];
     ResidualContext c = make(n);
     if (t < 0) {
       c.edgeClass = 1;
     } else {
       // Each face's area vector scaled below 2^13, for the products of the dihedral test.
-      const size_t f2 = 3 * static_cast<size_t>(t / 3);
+      const size_t f2 = 3 * (static_cast<uint32_t>(t) / 3);
       int64_t u[3] = {areas[f1], areas[f1 + 1], areas[f1 + 2]}, v[3] = {areas[f2], areas[f2 + 1], areas[f2 + 2]};
       scaleBelow(u, 13);
       scaleBelow(v, 13);
@@ -414,7 +471,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   const int stencils = midpointOnly ? 1 : kStencilCount;
   for (int st = 0; st < stencils; ++st) {
     const int uniform[GeometryModels::kEdgeClasses] = {st, st};
-    coarsePredictions(g, pos, areas, contexts, uniform, &coarse[st]);
+    coarsePredictions<0>(g, pos, areas, contexts, uniform, &coarse[st]);
   }
   // Each class's choice is judged by the cost of coding a regular sample of at most
   // kSearchSample of its vertices with a copy of the models as they stand (BitCost: the
@@ -423,10 +480,14 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   // with the neighbours' residuals of the same stencil.)
   FineRings rings;  // for the blend rule
   if (!midpointOnly) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
-  auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, size_t k, int32_t* r) {
+  // Residuals in 2^-f units.
+  auto residualsOf = [&](const LevelChoice& ch, const std::vector<int32_t>& co, size_t k, int f, int32_t* r) {
     int32_t q[3];
-    predict(g, pos, firstNew, k, ch.rule, ch.correction, co, rings, contexts[k], q);
-    for (int ax = 0; ax < 3; ++ax) r[ax] = pos[3 * (firstNew + k) + ax] - q[ax];
+    if (f == 0)
+      predict<0>(g, pos, firstNew, k, ch.rule, ch.correction, co, rings, contexts[k], q);
+    else
+      predict<kFractionBits>(g, pos, firstNew, k, ch.rule, ch.correction, co, rings, contexts[k], q);
+    for (int ax = 0; ax < 3; ++ax) r[ax] = (pos[3 * (firstNew + k) + ax] << f) - q[ax];
   };
   std::vector<size_t> members;
   std::unique_ptr<GeometryModels> trial(new GeometryModels);
@@ -436,8 +497,8 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     BitCost cost;
     for (size_t i = 0; i < members.size() && cost.total <= bound; ++i) {
       int32_t r[3];
-      residualsOf(ch, coarse[ch.stencil], members[i], r);
-      encodeResidual(cost, *trial, contexts[members[i]], ch.link, r);
+      residualsOf(ch, coarse[ch.stencil], members[i], 0, r);
+      encodeResidual(cost, *trial, contexts[members[i]], ch.link, 0, r);
     }
     return cost.total <= bound ? cost.total : UINT64_MAX;
   };
@@ -480,7 +541,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     // The link changes only the normal-most values, coded with models of their own: the
     // links are compared on those alone, from the sample's residuals under the best so far.
     std::vector<int32_t> r(3 * members.size());
-    for (size_t i = 0; i < members.size(); ++i) residualsOf(best, coarse[best.stencil], members[i], &r[3 * i]);
+    for (size_t i = 0; i < members.size(); ++i) residualsOf(best, coarse[best.stencil], members[i], 0, &r[3 * i]);
     uint64_t bestLinkCost = UINT64_MAX;
     for (int link = 0; link < kLinkCount; ++link) {
       *trial = models;
@@ -488,50 +549,81 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
       for (size_t i = 0; i < members.size() && cost.total < bestLinkCost; ++i) {
         int64_t coded[3];
         codedResidual(contexts[members[i]], link, &r[3 * i], coded);
-        trial->residual[0][activity(0, coded[1], coded[2])].binarise(cost, static_cast<int32_t>(coded[0]));
+        trial->residual[0][activity(0, coded[1], coded[2], 0)].binarise(cost, static_cast<int32_t>(coded[0]));
       }
       if (cost.total < bestLinkCost) bestLinkCost = cost.total, best.link = link;
     }
   }
 
-  // The level coded with the given choices into out, updating m.
-  auto codeLevel = [&](const LevelChoice* ch, GeometryModels& m, std::vector<uint8_t>* out) {
-    out->clear();
-    RangeEncoder rc(out);
-    for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
-      if (classCount[cl] != 0) writeChoice(rc, m, cl, ch[cl]);
-    // The coarse predictions under each class's stencil, as the decoder makes them: those of
-    // the search when every class present uses the same stencil, else made again.
+  // The coarse predictions in 2^-f units under each class's stencil, as the decoder makes
+  // them: those of the search when f is 0 and every class present uses the same stencil,
+  // else made once per precision (`mixed`; only the level's choices are ever mixed).
+  std::vector<int32_t> mixed[2];
+  auto predictionsFor = [&](const LevelChoice* ch, int f) -> const std::vector<int32_t>& {
     int classStencil[GeometryModels::kEdgeClasses] = {ch[0].stencil, ch[1].stencil};
     if (classCount[0] == 0) classStencil[0] = classStencil[1];
     if (classCount[1] == 0) classStencil[1] = classStencil[0];
-    std::vector<int32_t> mixedStore;
-    const std::vector<int32_t>* mixed = &mixedStore;
-    if (classStencil[0] == classStencil[1] && classStencil[0] < stencils)
-      mixed = &coarse[classStencil[0]];
-    else
-      coarsePredictions(g, pos, areas, contexts, classStencil, &mixedStore);
+    if (f == 0 && classStencil[0] == classStencil[1] && classStencil[0] < stencils) return coarse[classStencil[0]];
+    std::vector<int32_t>& store = mixed[f != 0];
+    if (store.empty()) {
+      if (f == 0)
+        coarsePredictions<0>(g, pos, areas, contexts, classStencil, &store);
+      else
+        coarsePredictions<kFractionBits>(g, pos, areas, contexts, classStencil, &store);
+    }
+    return store;
+  };
+  // The level coded with the given choices into out, updating m.
+  auto codeLevel = [&](const LevelChoice* ch, int f, GeometryModels& m, std::vector<uint8_t>* out) {
+    out->clear();
+    RangeEncoder rc(out);
+    rc.encode(m.fraction, f != 0);
+    for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
+      if (classCount[cl] != 0) writeChoice(rc, m, cl, ch[cl]);
+    const std::vector<int32_t>& predictions = predictionsFor(ch, f);
     for (size_t k = 0; k < count; ++k) {
       const LevelChoice& c = ch[contexts[k].edgeClass];
       int32_t r[3];
-      residualsOf(c, *mixed, k, r);
-      encodeResidual(rc, m, contexts[k], c.link, r);
+      residualsOf(c, predictions, k, f, r);
+      encodeResidual(rc, m, contexts[k], c.link, f, r);
     }
     rc.finish();
   };
-  codeLevel(choice, models, out);
+  // Quarter units or whole units: judged, with the level's choices, on a regular sample of
+  // at most kSearchSample of its vertices, quarter units charged for their decoding work.
+  // (A sample of 512 chose slightly better, fandisk 12 576 bytes against 12 589, for 2 %
+  // more encoding time.)
+  int fraction = 0;
+  if (!midpointOnly) {
+    const size_t stride = (count + kSearchSample - 1) / kSearchSample;
+    uint64_t cost[2] = {0, 0};
+    for (int f : {0, kFractionBits}) {
+      const std::vector<int32_t>& predictions = predictionsFor(choice, f);
+      *trial = models;
+      BitCost bits;
+      for (size_t k = 0; k < count; k += stride) {
+        const LevelChoice& c = choice[contexts[k].edgeClass];
+        int32_t r[3];
+        residualsOf(c, predictions, k, f, r);
+        encodeResidual(bits, *trial, contexts[k], c.link, f, r);
+      }
+      cost[f != 0] = bits.total + (f != 0 ? kFractionChargePerVertex * ((count + stride - 1) / stride) : 0);
+    }
+    if (cost[1] < cost[0]) fraction = kFractionBits;
+  }
+  codeLevel(choice, fraction, models, out);
   // On a small level the sample was all or half of it, and the choice bits and the
   // correction's mixed residuals were not counted: code it also with the plain midpoint and
   // keep that if it is not larger, so that the better predictors never cost bytes.
   const LevelChoice plain[GeometryModels::kEdgeClasses];
-  bool nonPlain = false;
+  bool nonPlain = fraction != 0;
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
     nonPlain = nonPlain || (classCount[cl] != 0 && (choice[cl].stencil != 0 || choice[cl].rule != 0 ||
                                                       choice[cl].correction != 0 || choice[cl].link != 0));
   if (nonPlain && count <= 2 * kSearchSample) {
     *trial = plainStart;
     std::vector<uint8_t> bytes;
-    codeLevel(plain, *trial, &bytes);
+    codeLevel(plain, 0, *trial, &bytes);
     if (bytes.size() <= out->size()) {
       out->swap(bytes);
       models = *trial;
@@ -539,12 +631,66 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   }
 }
 
+namespace {
+
+// The residuals of a level's new vertices, decoded in 2^-F units and added to their
+// predictions (F a template parameter: the whole-unit loop is the hot one and stays free
+// of the residue logic).
+template <int F>
+bool decodeVertices(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g, const LevelChoice* choice,
+                    const std::vector<ResidualContext>& contexts, const std::vector<int32_t>& coarse,
+                    const FineRings& rings, uint32_t firstNew, std::vector<int32_t>* pos) {
+  const size_t count = contexts.size();
+  const int64_t maxq = ((int64_t{1} << g.bits) - 1) << F;
+  pos->resize(pos->size() + 3 * count);
+  for (size_t k = 0; k < count; ++k) {
+    const ResidualContext& c = contexts[k];
+    const int link = choice[c.edgeClass].link;
+    int32_t q[3];
+    predict<F>(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, rings, c, q);
+    int32_t coded[3] = {0, 0, 0};  // activity() reads the values not decoded yet, unused
+    int64_t l;
+    if constexpr (F == 0) {
+      for (int role : {1, 2, 0})
+        if (!models.residual[role][activity(role, coded[1], coded[2], 0)].decode(rc, &coded[role])) return false;
+      l = linkedPrediction(c, link, coded[1], coded[2]);
+    } else {
+      // Each value's residue follows from its prediction: the along-surface values are
+      // 2^F v - q, the normal-most one +-(2^F v - q - l), l its linked prediction.
+      constexpr int kMask = (1 << F) - 1;
+      for (int role : {1, 2}) {
+        const int a = activity(role, coded[1], coded[2], F);
+        if (!decodeValue(rc, models.residual[role][a], models.residueSign[role][a], -q[c.order[role]] & kMask, F,
+                         &coded[role]))
+          return false;
+      }
+      l = linkedPrediction(c, link, coded[1], coded[2]);
+      const int64_t n = int64_t{q[c.order[0]]} + l;
+      const int a = activity(0, coded[1], coded[2], F);
+      if (!decodeValue(rc, models.residual[0][a], models.residueSign[0][a], static_cast<int>((c.flip ? n : -n) & kMask),
+                       F, &coded[0]))
+        return false;
+    }
+    const int64_t d = c.flip ? -int64_t{coded[0]} : int64_t{coded[0]};
+    const int64_t r[3] = {d + l, coded[1], coded[2]};
+    int32_t* v = &(*pos)[3 * (firstNew + k)];
+    for (int role = 0; role < 3; ++role) {
+      const int64_t x = int64_t{q[c.order[role]]} + r[role];
+      if (x < 0 || x > maxq) return false;
+      v[c.order[role]] = static_cast<int32_t>(x >> F);  // x is a multiple of 2^F by its residue
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
                          std::vector<int32_t>* pos) {
-  const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos->size() / 3);
   const std::vector<int64_t> areas = coarseFaceAreas(g, *pos);
   const std::vector<ResidualContext> contexts = residualContexts(g, areas);
+  const int fraction = rc.decode(models.fraction) ? kFractionBits : 0;
   LevelChoice choice[GeometryModels::kEdgeClasses];
   bool present[GeometryModels::kEdgeClasses] = {};
   for (const ResidualContext& c : contexts) present[c.edgeClass] = true;
@@ -552,29 +698,14 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
     if (present[cl]) choice[cl] = readChoice(rc, models, cl);
   const int classStencil[GeometryModels::kEdgeClasses] = {choice[0].stencil, choice[1].stencil};
   std::vector<int32_t> coarse;
-  coarsePredictions(g, *pos, areas, contexts, classStencil, &coarse);
+  if (fraction == 0)
+    coarsePredictions<0>(g, *pos, areas, contexts, classStencil, &coarse);
+  else
+    coarsePredictions<kFractionBits>(g, *pos, areas, contexts, classStencil, &coarse);
   FineRings rings;
   if (choice[0].rule == kBlend || choice[1].rule == kBlend) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
-  const int64_t maxq = (int64_t{1} << g.bits) - 1;
-  pos->resize(pos->size() + 3 * count);
-  for (size_t k = 0; k < count; ++k) {
-    const ResidualContext& c = contexts[k];
-    const int link = choice[c.edgeClass].link;
-    int32_t q[3];
-    predict(g, *pos, firstNew, k, choice[c.edgeClass].rule, choice[c.edgeClass].correction, coarse, rings, c, q);
-    int32_t coded[3] = {0, 0, 0};  // activity() reads the values not decoded yet, unused
-    for (int role : {1, 2, 0})
-      if (!models.residual[role][activity(role, coded[1], coded[2])].decode(rc, &coded[role])) return false;
-    const int64_t d = c.flip ? -int64_t{coded[0]} : int64_t{coded[0]};
-    const int64_t r[3] = {d + linkedPrediction(c, link, coded[1], coded[2]), coded[1], coded[2]};
-    int32_t* v = &(*pos)[3 * (firstNew + k)];
-    for (int role = 0; role < 3; ++role) {
-      const int64_t x = int64_t{q[c.order[role]]} + r[role];
-      if (x < 0 || x > maxq) return false;
-      v[c.order[role]] = static_cast<int32_t>(x);
-    }
-  }
-  return true;
+  return fraction == 0 ? decodeVertices<0>(rc, models, g, choice, contexts, coarse, rings, firstNew, pos)
+                       : decodeVertices<kFractionBits>(rc, models, g, choice, contexts, coarse, rings, firstNew, pos);
 }
 
 }  // namespace wavemesh

@@ -1,5 +1,6 @@
-// Geometry of a refinement level. Each new vertex is predicted in integers, and the residual
-// (position - prediction) is coded per axis with adaptive models.
+// Geometry of a refinement level. Each new vertex is predicted in integers, in whole grid
+// units or, by a bit per level, in quarter units (kFractionBits), and the residual
+// (position - prediction, in those units) is coded per axis with adaptive models.
 //
 // The prediction of an edge vertex is a coarse stencil, optionally refined by a fine rule and
 // a neighbour correction; the encoder chooses the three, and the link of ResidualContext, per
@@ -44,6 +45,12 @@ constexpr int kCorrectionCount = 3;
 // what keeps the residual vector in the coarse tangent plane (see ResidualContext).
 constexpr int kLinkCount = 4;
 
+// A level's predictions are made in whole grid units or, if its flag says so, in quarter
+// units (2^-kFractionBits): then the fraction of an exact midpoint or of a stencil is kept,
+// and the residual x = 4 v - p of a coordinate v under prediction p has a residue x mod 4
+// that the decoder knows, so only values of that residue are coded.
+constexpr int kFractionBits = 2;
+
 struct GeometryModels {
   static constexpr int kEdgeClasses = 2;  // smooth, sharp (see ResidualContext)
   // Each level's choice, per edge class: stencil, rule and correction each as nonzero?,
@@ -58,6 +65,10 @@ struct GeometryModels {
   // level, and by the residuals of neighbouring vertices were measured and cost more than
   // they gave: each splits the few thousand samples of a mesh over more models to learn.)
   SIntModel residual[3][kActivityClasses];
+  // Quarter units: the level's flag, and the sign of a value whose residue is 2 or 1 (3
+  // mirrored), by role and activity (see geometry_coder.cpp, codeValue).
+  BitModel fraction;
+  BitModel residueSign[3][kActivityClasses][2];
 };
 
 // What both sides know when the geometry of a level is coded.
