@@ -234,7 +234,7 @@ bool parallelogram(const LevelGeometry& g, const std::vector<int32_t>& pos, uint
     if (t < 0 || p >= m || q >= m) return;
     const uint32_t r = tri[prevHalfEdge(t)];
     if (r >= m) return;
-    for (int ax = 0; ax < 3; ++ax) sum[ax] += (int64_t{pos[3 * p + ax]} + pos[3 * q + ax] - pos[3 * r + ax]) << f;
+    for (int ax = 0; ax < 3; ++ax) sum[ax] += (int64_t{pos[3 * p + ax]} + pos[3 * q + ax] - pos[3 * r + ax]) * (int64_t{1} << f);  // may be negative: no shift
     ++count;
   });
   return mean(sum, count, out);
