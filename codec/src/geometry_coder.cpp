@@ -355,6 +355,10 @@ LevelChoice readChoice(RangeDecoder& rc, GeometryModels& m, int cl) {
 // j (residueSign[0] for residue 2, [1] for residue 1), then j or -j - 1 through the
 // SIntModel's magnitude. In class 1 the nearest candidates are +1/4 and -3/4 of a unit; no
 // zero flag, since x cannot be 0.
+static_assert(kFractionBits == 2, "the residue coding below is written for quarter units");
+// The sign model of a value of residue 1 or 2 (residue 3 is coded as 1).
+inline int residueSignModel(int residue) { return residue == 2 ? 0 : 1; }
+
 template <class Coder>
 void codeValue(Coder& coder, SIntModel& m, BitModel* residueSign, int64_t x, int f) {
   int residue = static_cast<int>(x & ((1 << f) - 1));
@@ -364,23 +368,21 @@ void codeValue(Coder& coder, SIntModel& m, BitModel* residueSign, int64_t x, int
   }
   if (residue == 3) x = -x, residue = 1;
   const int64_t j = (x - residue) >> 2;
-  coder.encode(residueSign[residue == 2 ? 0 : 1], j < 0);
+  coder.encode(residueSign[residueSignModel(residue)], j < 0);
   m.magnitude.binarise(coder, static_cast<uint32_t>(j < 0 ? -j - 1 : j));
 }
 
-// The decoder's codeValue, `residue` being x mod 2^f. False on a corrupt value.
-inline bool decodeValue(RangeDecoder& rc, SIntModel& m, BitModel* residueSign, int residue, int f, int32_t* x) {
+// The decoder's codeValue for quarter units (whole units decode the SIntModel directly),
+// `residue` being x mod 4. False on a corrupt value.
+inline bool decodeQuarterValue(RangeDecoder& rc, SIntModel& m, BitModel* residueSign, int residue, int32_t* x) {
   if (residue == 0) {
-    if (!m.decode(rc, x)) return false;
-    if (f != 0) {
-      if (*x > (1 << 28) || *x < -(1 << 28)) return false;
-      *x *= 4;
-    }
+    if (!m.decode(rc, x) || *x > (1 << 28) || *x < -(1 << 28)) return false;
+    *x *= 4;
     return true;
   }
   const bool mirror = residue == 3;
   const int r = mirror ? 1 : residue;
-  const int negative = rc.decodeUnpredictable(residueSign[r == 2 ? 0 : 1]);
+  const int negative = rc.decodeUnpredictable(residueSign[residueSignModel(r)]);
   uint32_t u;
   if (!m.magnitude.decode(rc, &u) || u > (1u << 28)) return false;
   const int32_t v = 4 * (negative ? -static_cast<int32_t>(u) - 1 : static_cast<int32_t>(u)) + r;
@@ -573,6 +575,17 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     }
     return store;
   };
+  // The residuals of every stride-th vertex under the given choices and precision, into
+  // `coder` (a RangeEncoder, or a BitCost for the precision's trial), updating m.
+  auto codeVertices = [&](auto& coder, const LevelChoice* ch, int f, GeometryModels& m, size_t stride) {
+    const std::vector<int32_t>& predictions = predictionsFor(ch, f);
+    for (size_t k = 0; k < count; k += stride) {
+      const LevelChoice& c = ch[contexts[k].edgeClass];
+      int32_t r[3];
+      residualsOf(c, predictions, k, f, r);
+      encodeResidual(coder, m, contexts[k], c.link, f, r);
+    }
+  };
   // The level coded with the given choices into out, updating m.
   auto codeLevel = [&](const LevelChoice* ch, int f, GeometryModels& m, std::vector<uint8_t>* out) {
     out->clear();
@@ -580,13 +593,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     rc.encode(m.fraction, f != 0);
     for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
       if (classCount[cl] != 0) writeChoice(rc, m, cl, ch[cl]);
-    const std::vector<int32_t>& predictions = predictionsFor(ch, f);
-    for (size_t k = 0; k < count; ++k) {
-      const LevelChoice& c = ch[contexts[k].edgeClass];
-      int32_t r[3];
-      residualsOf(c, predictions, k, f, r);
-      encodeResidual(rc, m, contexts[k], c.link, f, r);
-    }
+    codeVertices(rc, ch, f, m, 1);
     rc.finish();
   };
   // Quarter units or whole units: judged, with the level's choices, on a regular sample of
@@ -598,15 +605,9 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     const size_t stride = (count + kSearchSample - 1) / kSearchSample;
     uint64_t cost[2] = {0, 0};
     for (int f : {0, kFractionBits}) {
-      const std::vector<int32_t>& predictions = predictionsFor(choice, f);
       *trial = models;
       BitCost bits;
-      for (size_t k = 0; k < count; k += stride) {
-        const LevelChoice& c = choice[contexts[k].edgeClass];
-        int32_t r[3];
-        residualsOf(c, predictions, k, f, r);
-        encodeResidual(bits, *trial, contexts[k], c.link, f, r);
-      }
+      codeVertices(bits, choice, f, *trial, stride);
       cost[f != 0] = bits.total + (f != 0 ? kFractionChargePerVertex * ((count + stride - 1) / stride) : 0);
     }
     if (cost[1] < cost[0]) fraction = kFractionBits;
@@ -638,8 +639,11 @@ namespace {
 // of the residue logic).
 template <int F>
 bool decodeVertices(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g, const LevelChoice* choice,
-                    const std::vector<ResidualContext>& contexts, const std::vector<int32_t>& coarse,
+                    const std::vector<ResidualContext>& contexts, const std::vector<int64_t>& areas,
                     const FineRings& rings, uint32_t firstNew, std::vector<int32_t>* pos) {
+  const int classStencil[GeometryModels::kEdgeClasses] = {choice[0].stencil, choice[1].stencil};
+  std::vector<int32_t> coarse;
+  coarsePredictions<F>(g, *pos, areas, contexts, classStencil, &coarse);
   const size_t count = contexts.size();
   const int64_t maxq = ((int64_t{1} << g.bits) - 1) << F;
   pos->resize(pos->size() + 3 * count);
@@ -660,15 +664,15 @@ bool decodeVertices(RangeDecoder& rc, GeometryModels& models, const LevelGeometr
       constexpr int kMask = (1 << F) - 1;
       for (int role : {1, 2}) {
         const int a = activity(role, coded[1], coded[2], F);
-        if (!decodeValue(rc, models.residual[role][a], models.residueSign[role][a], -q[c.order[role]] & kMask, F,
-                         &coded[role]))
+        if (!decodeQuarterValue(rc, models.residual[role][a], models.residueSign[role][a], -q[c.order[role]] & kMask,
+                                &coded[role]))
           return false;
       }
       l = linkedPrediction(c, link, coded[1], coded[2]);
       const int64_t n = int64_t{q[c.order[0]]} + l;
       const int a = activity(0, coded[1], coded[2], F);
-      if (!decodeValue(rc, models.residual[0][a], models.residueSign[0][a], static_cast<int>((c.flip ? n : -n) & kMask),
-                       F, &coded[0]))
+      if (!decodeQuarterValue(rc, models.residual[0][a], models.residueSign[0][a],
+                              static_cast<int>((c.flip ? n : -n) & kMask), &coded[0]))
         return false;
     }
     const int64_t d = c.flip ? -int64_t{coded[0]} : int64_t{coded[0]};
@@ -696,16 +700,10 @@ bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGe
   for (const ResidualContext& c : contexts) present[c.edgeClass] = true;
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
     if (present[cl]) choice[cl] = readChoice(rc, models, cl);
-  const int classStencil[GeometryModels::kEdgeClasses] = {choice[0].stencil, choice[1].stencil};
-  std::vector<int32_t> coarse;
-  if (fraction == 0)
-    coarsePredictions<0>(g, *pos, areas, contexts, classStencil, &coarse);
-  else
-    coarsePredictions<kFractionBits>(g, *pos, areas, contexts, classStencil, &coarse);
   FineRings rings;
   if (choice[0].rule == kBlend || choice[1].rule == kBlend) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
-  return fraction == 0 ? decodeVertices<0>(rc, models, g, choice, contexts, coarse, rings, firstNew, pos)
-                       : decodeVertices<kFractionBits>(rc, models, g, choice, contexts, coarse, rings, firstNew, pos);
+  return fraction == 0 ? decodeVertices<0>(rc, models, g, choice, contexts, areas, rings, firstNew, pos)
+                       : decodeVertices<kFractionBits>(rc, models, g, choice, contexts, areas, rings, firstNew, pos);
 }
 
 }  // namespace wavemesh

@@ -369,8 +369,11 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
                    : models.flipTwo[(std::max(rankSum[0], rankSum[1]) * 5 + std::min(rankSum[0], rankSum[1])) * 3 +
                                     unsplitBeyond[0] + unsplitBeyond[1]];
     if (!symbols.flip(flipModel, edges, count)) continue;
-    const int sideContext = rankSum[0] > rankSum[1] ? 0 : rankSum[0] == rankSum[1] ? 1 : 2;
-    const int32_t chosen = count == 1 || symbols.side(models.side[sideContext], edges) ? cands[0] : cands[1];
+    int32_t chosen = cands[0];
+    if (count == 2) {  // (rankSum[1] is only set with two candidates)
+      const int sideContext = rankSum[0] > rankSum[1] ? 0 : rankSum[0] == rankSum[1] ? 1 : 2;
+      if (!symbols.side(models.side[sideContext], edges)) chosen = cands[1];
+    }
     const size_t g = static_cast<size_t>(topo.twin[chosen]) / 3;
     const uint32_t a = coarse[chosen], b = coarse[nextHalfEdge(chosen)];
     const int64_t f1 = subFaceWith(f, a, b), f2 = subFaceWith(g, b, a);
