@@ -25,8 +25,9 @@ namespace {
 // level by splitting edges and faces. Children and centres are in the level's local ids
 // (its vertices numbered by first appearance in `fine`, as compact() gives them).
 struct PyramidLevel {
-  std::vector<uint32_t> fine;
-  Topology topology;               // of `fine` in local ids, kept from simplification
+  std::vector<uint32_t> fine;      // the level's triangles in its local ids
+  std::vector<uint32_t> ids;       // local id -> manifold id
+  Topology topology;               // of `fine`, kept from simplification
                                    // (writeLevels takes it; rebind .triangles before use)
   std::vector<uint32_t> children;  // (child, parent, parent) triples
   std::vector<uint32_t> centres;   // (centre, a, b, c) with (a, b, c) the coarse face
@@ -77,6 +78,12 @@ std::vector<uint32_t> compact(std::vector<uint32_t>* tris, std::vector<int32_t>*
   }
   for (uint32_t v : ids) (*scratch)[v] = -1;
   return ids;
+}
+
+// Undoes compact(): `tris` in the manifold ids `ids` maps its local ids to.
+std::vector<uint32_t> toManifoldIds(std::vector<uint32_t> tris, const std::vector<uint32_t>& ids) {
+  for (uint32_t& v : tris) v = ids[v];
+  return tris;
 }
 
 // Answers the refinement's questions from the pyramid and writes them (see refinement.h).
@@ -244,7 +251,7 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     const uint32_t coarseVertices = static_cast<uint32_t>(w->decToGlobal.size());
     // Taken from the level (given back if the level fails: the pyramid ends there).
     std::vector<uint32_t> fineLocal = std::move(level.fine);
-    const std::vector<uint32_t> fineIds = compact(&fineLocal, scratch);
+    const std::vector<uint32_t> fineIds = std::move(level.ids);
     for (uint32_t k = 0; k < fineIds.size(); ++k) globalToFine[fineIds[k]] = static_cast<int32_t>(k);
     // The pyramid's adjacency of this mesh, in the same numbering (built again only when a
     // failed attempt already used it up).
@@ -282,8 +289,8 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     }
     for (uint32_t g : fineIds) globalToFine[g] = -1;
     if (!ok) {
-      for (uint32_t& v : fineLocal) v = fineIds[v];
       level.fine = std::move(fineLocal);
+      level.ids = fineIds;
       w->failedLevel = i;
       return;
     }
@@ -356,24 +363,35 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   std::vector<int32_t> scratch(cut.vertexCount, -1);
   const int maxLevels = std::clamp(options.max_levels, 0, static_cast<int>(kMaxLevels) - 1);
   while (static_cast<int>(levels.size()) < maxLevels && !current.empty()) {
-    std::vector<uint32_t> local = current;
-    const std::vector<uint32_t> ids = compact(&local, &scratch);
+    // The level's mesh in its own compact ids (first appearance), as writeLevels numbers it.
+    std::vector<uint32_t> local = std::move(current);
+    std::vector<uint32_t> ids = compact(&local, &scratch);
     Topology topo;
     if (levels.empty() && cut.hasTopology) {  // the cut built it already (compact() is the identity here)
       topo = std::move(cut.topology);
       topo.triangles = &local;
     } else if (!topo.build(local, static_cast<uint32_t>(ids.size()))) {
+      current = toManifoldIds(std::move(local), ids);
       break;
     }
-    std::vector<int32_t> localPositions(3 * ids.size());
-    for (size_t k = 0; k < ids.size(); ++k)
-      for (int ax = 0; ax < 3; ++ax) localPositions[3 * k + ax] = globalPositions[3 * ids[k] + ax];
+    // The level's positions; the finest level's ids are the manifold ids themselves.
+    bool sameIds = ids.size() == cut.vertexCount;
+    for (size_t k = 0; k < ids.size() && sameIds; ++k) sameIds = ids[k] == k;
+    std::vector<int32_t> localPositions;
+    if (!sameIds) {
+      localPositions.resize(3 * ids.size());
+      for (size_t k = 0; k < ids.size(); ++k)
+        for (int ax = 0; ax < 3; ++ax) localPositions[3 * k + ax] = globalPositions[3 * ids[k] + ax];
+    }
     SimplifiedLevel simplified;
-    simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()), localPositions.data(), &simplified);
+    simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()),
+                  sameIds ? globalPositions.data() : localPositions.data(), &simplified);
     const size_t removed = simplified.children.size() + simplified.centres.size();
-    if (!worthALevel(removed, ids.size())) break;
+    if (!worthALevel(removed, ids.size())) {
+      current = toManifoldIds(std::move(local), ids);
+      break;
+    }
     PyramidLevel level;
-    level.fine = std::move(current);
     level.children.reserve(3 * simplified.children.size());
     level.centres.reserve(4 * simplified.centres.size());
     for (size_t k = 0; k < simplified.children.size(); ++k)
@@ -383,7 +401,10 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
       level.centres.insert(level.centres.end(), {simplified.centres[k], f[0], f[1], f[2]});
     }
     current.clear();
+    current.reserve(simplified.coarse.size());
     for (uint32_t v : simplified.coarse) current.push_back(ids[v]);
+    level.fine = std::move(local);
+    level.ids = std::move(ids);
     level.topology = std::move(topo);
     levels.push_back(std::move(level));
     if (options.progress) options.progress(0.5 * (1.0 - static_cast<double>(current.size()) / inputTriangles));
@@ -395,7 +416,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     written = WrittenLevels();
     writeLevels(levels, current, globalPositions, cut.vertexCount, options, &scratch, &written);
     if (written.failedLevel < 0) break;
-    current = std::move(levels[written.failedLevel].fine);
+    current = toManifoldIds(std::move(levels[written.failedLevel].fine), levels[written.failedLevel].ids);
     levels.resize(written.failedLevel);
   }
 

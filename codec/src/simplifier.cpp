@@ -1,6 +1,10 @@
 #include "simplifier.h"
 
 #include <algorithm>
+#include <cstddef>
+#include <memory>
+#include <new>
+#include <type_traits>
 
 #include "edge_map.h"
 
@@ -28,16 +32,40 @@ class Simplifier {
  public:
   Simplifier(const std::vector<uint32_t>& tri, const Topology& topo, uint32_t n, const int32_t* positions)
       : tri_(tri), topo_(topo), n_(n), faceCount_(static_cast<uint32_t>(tri.size() / 3)), pos_(positions) {
-    state_.assign(n, kFree);
-    parentA_.assign(n, 0);
-    parentB_.assign(n, 0);
-    remaining_.assign(topo.valence.begin(), topo.valence.end());
-    cover_.assign(faceCount_, -1);
-    childFaces_.assign(2 * size_t{n}, -1);
-    // A level keeps about 3/8 of its faces (1:4 merges keep 1/4, the rest more); growing the
-    // list by doubling instead copied it into fresh pages again and again (page faults were
-    // a sixth of those of a whole encode).
-    coarse_.reserve(faceCount_ / 2 + 16);
+    size_t boundaryHalfEdges = 0;
+    for (int32_t t : topo.twin) boundaryHalfEdges += t < 0;
+    // A level keeps about 3/8 of its faces (1:4 merges keep 1/4, the rest more): room for
+    // half of them, the rare excess in coarseMore_.
+    coarseCapacity_ = faceCount_ / 2 + 16;
+    const size_t neighbourCount = tri.size() + boundaryHalfEdges;
+    // The level's arrays live in one allocation: one allocation and free per level instead
+    // of a dozen, and a block that is most of the encoder's working set, which keeps repeated
+    // encodes from faulting their heap back in (glibc sets its trim threshold from the
+    // largest block freed; see bench/README.md for what that is worth).
+    const size_t total = bytes<Coarse>(coarseCapacity_) + 4 * bytes<uint32_t>(n) + bytes<int32_t>(faceCount_) +
+                         bytes<int32_t>(2 * size_t{n}) + bytes<uint32_t>(size_t{n} + 2) +
+                         bytes<uint32_t>(neighbourCount) + bytes<uint8_t>(n);
+    block_.reset(new std::byte[total]);
+    std::byte* next = block_.get();
+    // Constructs `count` copies of `value` at the next free bytes.
+    auto carve = [&](auto*& array, size_t count, auto value) {
+      using T = std::remove_reference_t<decltype(*array)>;
+      array = reinterpret_cast<T*>(next);
+      std::uninitialized_fill_n(array, count, static_cast<T>(value));
+      next += bytes<T>(count);
+    };
+    coarseBase_ = reinterpret_cast<Coarse*>(next);  // constructed one by one in addCoarse()
+    next += bytes<Coarse>(coarseCapacity_);
+    coarseRoom_ = coarseCapacity_;
+    carve(parentA_, n, 0);
+    carve(parentB_, n, 0);
+    carve(remaining_, n, 0);
+    carve(cover_, faceCount_, -1);
+    carve(childFaces_, 2 * size_t{n}, -1);
+    carve(neighbourStart_, size_t{n} + 2, 0);
+    carve(neighbours_, neighbourCount, 0);
+    carve(state_, n, kFree);
+    std::copy(topo.valence.begin(), topo.valence.end(), remaining_);
     pairChild_ = EdgeMap(n / 2 + 16);
     buildNeighbours();
   }
@@ -80,20 +108,17 @@ class Simplifier {
   // every candidate child; walking a star for it was ~9 % of the encoder's time.
   void buildNeighbours() {
     const std::vector<int32_t>& twin = topo_.twin;
-    neighbourStart_.assign(size_t{n_} + 2, 0);
     for (size_t h = 0; h < tri_.size(); ++h) {
       ++neighbourStart_[tri_[h] + 2];
       if (twin[h] < 0) ++neighbourStart_[to(static_cast<int32_t>(h)) + 2];
     }
     for (uint32_t v = 0; v < n_; ++v) neighbourStart_[v + 2] += neighbourStart_[v + 1];
-    neighbours_.resize(neighbourStart_[n_ + 1]);
     // Filled with neighbourStart_[v + 1] as v's cursor, which ends as v's end.
     for (size_t h = 0; h < tri_.size(); ++h) {
       const int32_t e = static_cast<int32_t>(h);
       neighbours_[neighbourStart_[from(e) + 1]++] = to(e);
       if (twin[h] < 0) neighbours_[neighbourStart_[to(e) + 1]++] = from(e);
     }
-    neighbourStart_.pop_back();
   }
   bool open(int32_t h) const { return h >= 0 && cover_[face(h)] < 0; }
 
@@ -166,7 +191,7 @@ class Simplifier {
   bool apply(const uint32_t cv[3], const ChildSpec* ch, int nc, const uint32_t* faces, int nf,
              const uint32_t* second, uint64_t diagonal) {
     // Apply tentatively, remembering what to undo.
-    const int32_t id = static_cast<int32_t>(coarse_.size());
+    const int32_t id = static_cast<int32_t>(coarseCount());
     uint32_t changed[9];
     uint8_t oldState[9];
     int nChanged = 0;
@@ -235,7 +260,7 @@ class Simplifier {
     c.nc = static_cast<uint8_t>(nc);
     for (int i = 0; i < nc; ++i) c.children[i] = ch[i].vertex;
     for (int i = 0; i < nf; ++i) c.faces[i] = faces[i];
-    coarse_.push_back(c);
+    addCoarse(c);
     for (int i = 0; i < nc; ++i) {
       const uint32_t v = ch[i].vertex;
       childFaces_[2 * size_t{v} + (childFaces_[2 * size_t{v}] >= 0 ? 1 : 0)] = id;
@@ -271,7 +296,7 @@ class Simplifier {
 
   // Fine half-edge a -> b inside the faces of coarse face `id`, or -1.
   int32_t halfEdgeIn(int32_t id, uint32_t a, uint32_t b) const {
-    const Coarse& c = coarse_[id];
+    const Coarse& c = coarse(id);
     for (int i = 0; i < c.nf; ++i)
       for (int k = 0; k < 3; ++k) {
         const int32_t h = static_cast<int32_t>(3 * c.faces[i]) + k;
@@ -281,7 +306,7 @@ class Simplifier {
   }
 
   void pushGates(int32_t id, const ChildSpec* ch, int nc) {
-    const Coarse& c = coarse_[id];
+    const Coarse& c = coarse(id);
     for (int i = 0; i < 3 * c.nt; ++i) {
       const uint32_t a = c.v[i], b = c.v[i % 3 == 2 ? i - 2 : i + 1];
       if (c.nt == 2 && edgeKey(a, b) == c.diagonal) continue;
@@ -601,7 +626,7 @@ class Simplifier {
   // children of that merge are then finished again without it (a 4:1 becomes a swap of two
   // 1:2, a 3:1 a 2:1 and a 1:1, ...), so a failure stays local instead of cascading.
   void dissolve(int32_t id, std::vector<uint32_t>* orphans) {
-    Coarse& c = coarse_[id];
+    Coarse& c = coarse(id);
     if (!c.alive) return;
     c.alive = false;
     if (c.nt == 2) diagonals_.erase(c.diagonal);
@@ -639,9 +664,9 @@ class Simplifier {
         work.pop_back();
         if (state_[c] != kChild || remaining_[c] == 0) continue;
         const int32_t gate = openGate(c);
-        const size_t before = coarse_.size();
+        const size_t before = coarseCount();
         if (gate >= 0 && tryGate({gate, static_cast<int32_t>(c)}, false)) {
-          const Coarse& m = coarse_[before];
+          const Coarse& m = coarse(before);
           for (int i = 0; i < m.nc; ++i)
             if (remaining_[m.children[i]] > 0) work.push_back(m.children[i]);
           continue;
@@ -675,7 +700,8 @@ class Simplifier {
     out->parentB.clear();
     out->centres.clear();
     out->centreFaces.clear();
-    for (const Coarse& c : coarse_) {
+    for (size_t i = 0; i < coarseCount(); ++i) {
+      const Coarse& c = coarse(i);
       if (!c.alive) continue;
       out->coarse.insert(out->coarse.end(), c.v, c.v + 3 * c.nt);
       if (c.nc == 1 && parentA_[c.children[0]] == kCentre) {
@@ -707,13 +733,39 @@ class Simplifier {
   const uint32_t n_;
   const uint32_t faceCount_;
   const int32_t* pos_;  // grid positions, 3 per vertex: they only steer choices
-  std::vector<uint8_t> state_;
-  std::vector<uint32_t> parentA_, parentB_;
-  std::vector<uint32_t> remaining_;  // uncovered faces around each vertex
-  std::vector<int32_t> cover_;       // fine face -> coarse face, -1 if uncovered
-  std::vector<int32_t> childFaces_;  // per vertex: the (up to 2) coarse faces it is a child of
-  std::vector<Coarse> coarse_;
-  std::vector<uint32_t> neighbourStart_, neighbours_;  // see buildNeighbours()
+  // The coarse faces made, by id: the first coarseCapacity_ in the block.
+  size_t coarseCount() const { return coarseCapacity_ + coarseMore_.size() - coarseRoom_; }
+  Coarse& coarse(size_t id) { return id < coarseCapacity_ ? coarseBase_[id] : coarseMore_[id - coarseCapacity_]; }
+  const Coarse& coarse(size_t id) const {
+    return id < coarseCapacity_ ? coarseBase_[id] : coarseMore_[id - coarseCapacity_];
+  }
+  void addCoarse(const Coarse& c) {
+    if (coarseRoom_ > 0)
+      new (&coarseBase_[coarseCapacity_ - coarseRoom_--]) Coarse(c);
+    else
+      coarseMore_.push_back(c);
+  }
+
+  // Bytes taken in the block by `count` values of T, rounded up to keep 8-byte alignment.
+  template <typename T>
+  static size_t bytes(size_t count) {
+    static_assert(alignof(T) <= 8 && std::is_trivially_destructible<T>::value, "block arrays are never destroyed");
+    return (count * sizeof(T) + 7) / 8 * 8;
+  }
+
+  std::unique_ptr<std::byte[]> block_;  // holds the arrays below (see the constructor)
+  uint8_t* state_;
+  uint32_t* parentA_;
+  uint32_t* parentB_;
+  uint32_t* remaining_;  // uncovered faces around each vertex
+  int32_t* cover_;       // fine face -> coarse face, -1 if uncovered
+  int32_t* childFaces_;  // per vertex: the (up to 2) coarse faces it is a child of
+  uint32_t* neighbourStart_;  // see buildNeighbours()
+  uint32_t* neighbours_;
+  Coarse* coarseBase_;
+  size_t coarseCapacity_ = 0;
+  size_t coarseRoom_ = 0;  // unused records left in the block
+  std::vector<Coarse> coarseMore_;
   EdgeMap pairChild_;  // split coarse edge -> its child
   EdgeMap diagonals_;  // coarse edges flipped by the refinement (value unused)
   bool dryRun_ = false;     // merge() only validates
