@@ -88,4 +88,70 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
   EXPECT_GT(rings, 1000);
 }
 
+// Answers like RandomSymbols and counts the models the face decisions were given.
+struct CountingSymbols : RandomSymbols {
+  const wavemesh::RefinementModels* models;
+  int byLength = 0, byCoarseLengths = 0;
+  void count(const wavemesh::BitModel& m) {
+    const auto* p = reinterpret_cast<const char*>(&m);
+    const auto* first = reinterpret_cast<const char*>(&models->diagonalByLength[0]);
+    const auto* end = reinterpret_cast<const char*>(&models->sideByLength[0] + wavemesh::RefinementModels::kRatioBuckets * 3);
+    (p >= first && p < end ? byLength : byCoarseLengths)++;
+  }
+  int diagonal(wavemesh::BitModel& m, uint32_t, uint32_t, uint32_t, uint32_t) { return count(m), coin(); }
+  int flip(wavemesh::BitModel& m, const uint32_t*, int) { return count(m), coin(); }
+  int side(wavemesh::BitModel& m, const uint32_t*) { return count(m), coin(); }
+};
+
+// The faces' decisions take other contexts when the new vertices' positions are known
+// (refinement.h), but the same symbols must give the same fine mesh either way.
+TEST(RefinementAdjacency, ContextsFromPositionsGiveTheSameMesh) {
+  const std::vector<wavemesh::Mesh> meshes = {wavemesh_test::randomIrregular(600, 5), wavemesh_test::torusWithHole(12, 8, 2, 2)};
+  std::mt19937 rng(7);
+  int withFlips = 0;
+  for (const wavemesh::Mesh& mesh : meshes) {
+    const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
+    wavemesh::Topology coarse;
+    ASSERT_TRUE(coarse.build(mesh.indices, vertices));
+    std::vector<int32_t> positions(3 * vertices);
+    for (size_t i = 0; i < positions.size(); ++i) positions[i] = static_cast<int32_t>(mesh.positions[i] * 1000) + 5000;
+    for (unsigned percent : {30u, 60u}) {
+      for (int round = 0; round < 4; ++round) {
+        const std::mt19937 start = rng;
+        wavemesh::RefinementModels models;
+        CountingSymbols plain;
+        plain.rng = &rng, plain.percent = percent, plain.models = &models;
+        wavemesh::RefinedLevel expected;
+        ASSERT_TRUE(wavemesh::refine(mesh.indices, coarse, vertices, positions, 14, models, plain, &expected));
+        EXPECT_EQ(plain.byLength, 0);
+
+        std::mt19937 again = start;
+        CountingSymbols placed;
+        placed.rng = &again, placed.percent = percent, placed.models = &models;
+        wavemesh::RefinedLevel refined;
+        wavemesh::RefinementProgress progress;
+        ASSERT_TRUE(wavemesh::refineVertices(mesh.indices, coarse, vertices, positions, 14, models, placed, &progress, &refined));
+        // The new vertices somewhere near the middle of their edges, at random (from another
+        // generator: `again` must give the faces' symbols as `rng` did).
+        std::mt19937 jitter(round);
+        std::vector<int32_t> fine = positions;
+        for (int32_t h : refined.splitEdge)
+          for (int ax = 0; ax < 3; ++ax)
+            fine.push_back((positions[3 * mesh.indices[h] + ax] + positions[3 * mesh.indices[wavemesh::nextHalfEdge(h)] + ax]) / 2 +
+                           static_cast<int32_t>(jitter() % 41) - 20);
+        for (uint32_t f : refined.centreFace)
+          for (int ax = 0; ax < 3; ++ax) fine.push_back(positions[3 * mesh.indices[3 * f] + ax]);
+        ASSERT_TRUE(wavemesh::refineFaces(mesh.indices, coarse, models, placed, progress, fine.data(), &refined));
+        EXPECT_EQ(refined.triangles, expected.triangles);
+        EXPECT_EQ(refined.topology.twin, expected.topology.twin);
+        EXPECT_EQ(placed.byCoarseLengths, 0);
+        EXPECT_EQ(placed.byLength, plain.byCoarseLengths);
+        withFlips += placed.byLength > 0;
+        rng = again;
+      }
+    }
+  }
+  EXPECT_GT(withFlips, 10);
+}
+
 }  // namespace

@@ -29,6 +29,8 @@ struct DecoderSymbols {
   int side(BitModel& m, const uint32_t*) { return rc.decode(m); }
 };
 
+constexpr const char* kBadRefinement = "refinement exceeds the decoder limits or flips an edge that is not there";
+
 Status corrupt(int level, const std::string& what) {
   return Status::Error(StatusCode::kCorrupt, "corrupt stream at level " + std::to_string(level) + ": " + what);
 }
@@ -103,25 +105,33 @@ struct StreamDecoder::State {
         return corrupt(0, "side data does not match the header's counts");
       return Status::Ok();
     }
-    const SubStream* conn = findSubStream(parts, kRefinement);
-    const SubStream* geom = findSubStream(parts, kResiduals);
-    if (!conn || !geom) return corrupt(k, "missing refinement sub-stream");
+    const SubStream* connSub = findSubStream(parts, kRefinement);
+    const SubStream* geomSub = findSubStream(parts, kResiduals);
+    if (!connSub || !geomSub) return corrupt(k, "missing refinement sub-stream");
     const uint32_t coarseVertices = static_cast<uint32_t>(positions.size() / 3);
     const Topology& topo = topology;
     RefinedLevel refined;
-    {
-      RangeDecoder rc(conn->data, conn->size);
-      DecoderSymbols symbols{rc};
-      if (!refine(triangles, topo, coarseVertices, positions, bits, refinementModels, symbols, &refined))
-        return corrupt(k, "refinement exceeds the decoder limits or flips an edge that is not there");
-    }
-    if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices || refined.triangles.size() / 3 != entry.triangles)
+    RefinementProgress progress;
+    RangeDecoder conn(connSub->data, connSub->size);
+    DecoderSymbols symbols{conn};
+    if (!refineVertices(triangles, topo, coarseVertices, positions, bits, refinementModels, symbols, &progress, &refined))
+      return corrupt(k, kBadRefinement);
+    if (coarseVertices + refined.splitEdge.size() + refined.centreFace.size() != entry.vertices ||
+        progress.fineFaces != entry.triangles)
       return corrupt(k, "refinement does not match the level's counts");
-    {
-      RangeDecoder rc(geom->data, geom->size);
-      if (!decodeLevelGeometry(rc, geometryModels, {triangles, topo, refined, refined.topology, bits}, &positions))
-        return corrupt(k, "position outside the grid");
-    }
+    // The geometry's header says whether its predictions need the fine faces; if not, the
+    // positions come first and the faces' decisions take contexts from them (refinement.h).
+    RangeDecoder geom(geomSub->data, geomSub->size);
+    const LevelGeometry level{triangles, topo, refined, refined.topology, bits};
+    LevelGeometryHeader header;
+    decodeLevelGeometryHeader(geom, geometryModels, level, positions, &header);
+    const bool facesFirst = header.usesFineMesh();
+    if (facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, nullptr, &refined))
+      return corrupt(k, kBadRefinement);
+    if (!decodeLevelGeometryValues(geom, geometryModels, level, header, &positions))
+      return corrupt(k, "position outside the grid");
+    if (!facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, positions.data(), &refined))
+      return corrupt(k, kBadRefinement);
     triangles = std::move(refined.triangles);
     topology = std::move(refined.topology);
     topology.triangles = &triangles;

@@ -86,9 +86,11 @@ std::vector<uint32_t> toManifoldIds(std::vector<uint32_t> tris, const std::vecto
   return tris;
 }
 
-// Answers the refinement's questions from the pyramid and writes them (see refinement.h).
+// Answers the refinement's questions from the pyramid and writes them (see refinement.h)
+// with a RangeEncoder, or not at all with a SilentCoder.
+template <class Coder>
 struct EncoderSymbols {
-  RangeEncoder& rc;
+  Coder& rc;
   const std::vector<uint32_t>& coarse;      // decoder numbering
   std::vector<uint32_t>& decToGlobal;       // grows with the new vertices
   const PairIndex& splits;                  // (lower, higher parent) -> child, fine-local ids
@@ -148,6 +150,10 @@ struct EncoderSymbols {
     rc.encode(m, bit);
     return bit;
   }
+};
+
+struct SilentCoder {
+  void encode(BitModel&, int) {}
 };
 
 uint32_t edgeCount(const Topology& topo) {
@@ -280,11 +286,46 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
           }
         centres.build(static_cast<uint32_t>(fineIds.size()), a, b, v);
       }
+      // Steps 1-3 coded; the faces (steps 4-5) made once without coding, for the check and
+      // for the geometry, whose choices say whether they are coded before it or after it
+      // with contexts from its positions (refinement.h); then coded.
       RangeEncoder rc(&conn);
-      EncoderSymbols symbols{rc, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine,
-                             splits.size() == edgeCount(topo) && centres.size() == 0};
-      ok = refine(current, topo, coarseVertices, pos, bits, refinementModels, symbols, &refined);
+      const bool regular = splits.size() == edgeCount(topo) && centres.size() == 0;
+      EncoderSymbols<RangeEncoder> symbols{rc, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine, regular};
+      SilentCoder silent;
+      EncoderSymbols<SilentCoder> unwritten{silent, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine, regular};
+      RefinementProgress progress;
+      ok = refineVertices(current, topo, coarseVertices, pos, bits, refinementModels, symbols, &progress, &refined);
+      ok = ok && refineFaces(current, topo, refinementModels, unwritten, progress, nullptr, &refined);
       ok = ok && sameMesh(refined.triangles, w->decToGlobal, globalToFine, fineLocal, fineTopo);
+      if (ok) {
+        for (size_t k = coarseVertices; k < w->decToGlobal.size(); ++k)
+          pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
+        const LevelGeometry level{current, topo, refined, refined.topology, bits};
+        const GeometryModels modelsBefore = geometryModels;
+        bool facesFirst = encodeLevelGeometry(geometryModels, level, pos, midpointOnly, false, &geom);
+        if (facesFirst) {
+          // Fine rules give up the faces' contexts from the positions: the level is coded
+          // again without them, and the smaller of the two kept (faces' decisions costed).
+          GeometryModels coarseModels = modelsBefore;
+          std::vector<uint8_t> coarseGeom;
+          encodeLevelGeometry(coarseModels, level, pos, midpointOnly, true, &coarseGeom);
+          auto facesCost = [&](const int32_t* finePositions) {
+            RefinementModels copy = refinementModels;
+            BitCost cost;
+            EncoderSymbols<BitCost> costed{cost, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine, regular};
+            RefinedLevel scratch = refined;
+            refineFaces(current, topo, copy, costed, progress, finePositions, &scratch);
+            return cost.total;
+          };
+          if (256 * 8 * coarseGeom.size() + facesCost(pos.data()) <= 256 * 8 * geom.size() + facesCost(nullptr)) {
+            geom.swap(coarseGeom);
+            geometryModels = coarseModels;
+            facesFirst = false;
+          }
+        }
+        ok = refineFaces(current, topo, refinementModels, symbols, progress, facesFirst ? nullptr : pos.data(), &refined);
+      }
       rc.finish();
     }
     for (uint32_t g : fineIds) globalToFine[g] = -1;
@@ -294,9 +335,6 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
       w->failedLevel = i;
       return;
     }
-    for (size_t k = coarseVertices; k < w->decToGlobal.size(); ++k)
-      pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
-    encodeLevelGeometry(geometryModels, {current, topo, refined, refined.topology, bits}, pos, midpointOnly, &geom);
     std::vector<uint8_t> chunk;
     appendSubStream(kRefinement, conn, &chunk);
     appendSubStream(kResiduals, geom, &chunk);

@@ -7,7 +7,7 @@
 namespace wavemesh {
 namespace {
 
-constexpr size_t kSearchSample = 256;  // vertices the encoder's predictor choice looks at
+constexpr size_t kSearchSample = 1024;  // vertices the encoder's predictor choice looks at
 // What the encoder charges for the decoding time of a fine rule or a neighbour correction.
 // Parallelogram and correction: 40/1024 of the choice's estimated cost each (either must
 // save about 4 % to be chosen; measured on the corpus at 12 bits: +0.6 % size, and horse
@@ -326,10 +326,6 @@ void codedResidual(const ResidualContext& c, int link, const int32_t* r, int64_t
   out[0] = c.flip ? -d : d;
 }
 
-// What a level uses for the new vertices of one edge class.
-struct LevelChoice {
-  int stencil = kMidpoint, rule = kCoarseOnly, correction = 0, link = 0;
-};
 
 void writeChoice(RangeEncoder& rc, GeometryModels& m, int cl, const LevelChoice& ch) {
   encodeTernary(rc, m.stencil[cl], ch.stencil);
@@ -462,8 +458,8 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
 
 }  // namespace
 
-void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const std::vector<int32_t>& pos,
-                         bool midpointOnly, std::vector<uint8_t>* out) {
+bool encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const std::vector<int32_t>& pos,
+                         bool midpointOnly, bool coarseOnly, std::vector<uint8_t>* out) {
   const GeometryModels plainStart = models;
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
@@ -538,7 +534,7 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
       }
     };
     tryEach(&LevelChoice::stencil, kStencilCount);
-    tryEach(&LevelChoice::rule, kFineRuleCount);
+    tryEach(&LevelChoice::rule, coarseOnly ? 1 : kFineRuleCount);
     tryEach(&LevelChoice::correction, kCorrectionCount);
     // The link changes only the normal-most values, coded with models of their own: the
     // links are compared on those alone, from the sample's residuals under the best so far.
@@ -596,23 +592,21 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     codeVertices(rc, ch, f, m, 1);
     rc.finish();
   };
-  // Quarter units or whole units: judged, with the level's choices, on a regular sample of
-  // at most kSearchSample of its vertices, quarter units charged for their decoding work.
-  // (A sample of 512 chose slightly better, fandisk 12 576 bytes against 12 589, for 2 %
-  // more encoding time.)
+  // Quarter units or whole units: the level coded both ways with its choices, quarter units
+  // charged for their decoding work. (Judged on a sample of 256 vertices instead, the
+  // precision was wrong on some levels: fandisk 12 589 bytes against 12 576, face 1 %.)
   int fraction = 0;
+  codeLevel(choice, 0, models, out);
   if (!midpointOnly) {
-    const size_t stride = (count + kSearchSample - 1) / kSearchSample;
-    uint64_t cost[2] = {0, 0};
-    for (int f : {0, kFractionBits}) {
-      *trial = models;
-      BitCost bits;
-      codeVertices(bits, choice, f, *trial, stride);
-      cost[f != 0] = bits.total + (f != 0 ? kFractionChargePerVertex * ((count + stride - 1) / stride) : 0);
+    GeometryModels quarterModels = plainStart;  // the models before the coding above
+    std::vector<uint8_t> quarter;
+    codeLevel(choice, kFractionBits, quarterModels, &quarter);
+    if (256 * 8 * quarter.size() + kFractionChargePerVertex * count < 256 * 8 * out->size()) {
+      out->swap(quarter);
+      models = quarterModels;
+      fraction = kFractionBits;
     }
-    if (cost[1] < cost[0]) fraction = kFractionBits;
   }
-  codeLevel(choice, fraction, models, out);
   // On a small level the sample was all or half of it, and the choice bits and the
   // correction's mixed residuals were not counted: code it also with the plain midpoint and
   // keep that if it is not larger, so that the better predictors never cost bytes.
@@ -621,6 +615,8 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
     nonPlain = nonPlain || (classCount[cl] != 0 && (choice[cl].stencil != 0 || choice[cl].rule != 0 ||
                                                       choice[cl].correction != 0 || choice[cl].link != 0));
+  bool present[GeometryModels::kEdgeClasses];
+  for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl) present[cl] = classCount[cl] != 0;
   if (nonPlain && count <= 2 * kSearchSample) {
     *trial = plainStart;
     std::vector<uint8_t> bytes;
@@ -628,8 +624,16 @@ void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     if (bytes.size() <= out->size()) {
       out->swap(bytes);
       models = *trial;
+      return usesFineMesh(plain, present);
     }
   }
+  return usesFineMesh(choice, present);
+}
+
+bool usesFineMesh(const LevelChoice* choice, const bool* present) {
+  for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
+    if (present[cl] && choice[cl].rule != kCoarseOnly) return true;
+  return false;
 }
 
 namespace {
@@ -689,21 +693,30 @@ bool decodeVertices(RangeDecoder& rc, GeometryModels& models, const LevelGeometr
 
 }  // namespace
 
-bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
-                         std::vector<int32_t>* pos) {
-  const uint32_t firstNew = static_cast<uint32_t>(pos->size() / 3);
-  const std::vector<int64_t> areas = coarseFaceAreas(g, *pos);
-  const std::vector<ResidualContext> contexts = residualContexts(g, areas);
-  const int fraction = rc.decode(models.fraction) ? kFractionBits : 0;
-  LevelChoice choice[GeometryModels::kEdgeClasses];
-  bool present[GeometryModels::kEdgeClasses] = {};
-  for (const ResidualContext& c : contexts) present[c.edgeClass] = true;
+bool decodeLevelGeometryHeader(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
+                               const std::vector<int32_t>& pos, LevelGeometryHeader* header) {
+  header->areas = coarseFaceAreas(g, pos);
+  header->contexts = residualContexts(g, header->areas);
+  header->fraction = rc.decode(models.fraction) ? kFractionBits : 0;
+  for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl) {
+    header->present[cl] = false;
+    header->choice[cl] = LevelChoice();
+  }
+  for (const ResidualContext& c : header->contexts) header->present[c.edgeClass] = true;
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
-    if (present[cl]) choice[cl] = readChoice(rc, models, cl);
+    if (header->present[cl]) header->choice[cl] = readChoice(rc, models, cl);
+  return true;
+}
+
+bool decodeLevelGeometryValues(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
+                               const LevelGeometryHeader& header, std::vector<int32_t>* pos) {
+  const uint32_t firstNew = static_cast<uint32_t>(pos->size() / 3);
+  const LevelChoice* choice = header.choice;
   FineRings rings;
   if (choice[0].rule == kBlend || choice[1].rule == kBlend) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
-  return fraction == 0 ? decodeVertices<0>(rc, models, g, choice, contexts, areas, rings, firstNew, pos)
-                       : decodeVertices<kFractionBits>(rc, models, g, choice, contexts, areas, rings, firstNew, pos);
+  return header.fraction == 0
+             ? decodeVertices<0>(rc, models, g, choice, header.contexts, header.areas, rings, firstNew, pos)
+             : decodeVertices<kFractionBits>(rc, models, g, choice, header.contexts, header.areas, rings, firstNew, pos);
 }
 
 }  // namespace wavemesh

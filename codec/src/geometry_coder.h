@@ -94,16 +94,42 @@ struct ResidualContext {
   int32_t normal[3];  // n scaled below 2^15, by axis
 };
 
+// What a level uses for the new vertices of one edge class.
+struct LevelChoice {
+  int stencil = kMidpoint, rule = kCoarseOnly, correction = 0, link = 0;
+};
+
+// Whether a level's predictions read the fine mesh (a fine rule in a class present): then
+// the decoder needs the level's fine faces before its positions, else it decodes the
+// positions first and the faces after, with contexts from them (refinement.h).
+bool usesFineMesh(const LevelChoice* choice, const bool* present);
+
 // Encoder: picks the cheapest predictors (or, with `midpointOnly`, the midpoint without
 // correction or link), and writes them and the residuals as the level's geometry
 // sub-stream into `out`. `positions` holds the coarse vertices followed by the new ones
-// (their actual positions).
-void encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const std::vector<int32_t>& positions,
-                         bool midpointOnly, std::vector<uint8_t>* out);
+// (their actual positions). With `coarseOnly` no fine rule is tried. Returns usesFineMesh()
+// of the choices written.
+bool encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const std::vector<int32_t>& positions,
+                         bool midpointOnly, bool coarseOnly, std::vector<uint8_t>* out);
 
-// Decoder: reads the level's geometry and appends the new vertices to `positions`. Returns
-// false if a decoded coordinate falls outside the grid (corrupt stream).
-bool decodeLevelGeometry(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
-                         std::vector<int32_t>* positions);
+// The start of a level's geometry sub-stream: precision and choices, with what the
+// prediction of every new vertex needs from the coarse mesh.
+struct LevelGeometryHeader {
+  int fraction = 0;
+  LevelChoice choice[GeometryModels::kEdgeClasses];
+  bool present[GeometryModels::kEdgeClasses] = {};  // classes with new vertices
+  std::vector<int64_t> areas;                          // coarse faces' area vectors
+  std::vector<ResidualContext> contexts;               // per new vertex
+  bool usesFineMesh() const { return wavemesh::usesFineMesh(choice, present); }
+};
+
+// Decoder, in two steps: the header (which needs only the coarse mesh and the new vertices'
+// list, refineVertices), then the positions, appended to `positions` (which need the fine
+// faces too if the header usesFineMesh()). False if a decoded coordinate falls outside the
+// grid (corrupt stream).
+bool decodeLevelGeometryHeader(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
+                               const std::vector<int32_t>& positions, LevelGeometryHeader* header);
+bool decodeLevelGeometryValues(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
+                               const LevelGeometryHeader& header, std::vector<int32_t>* positions);
 
 }  // namespace wavemesh

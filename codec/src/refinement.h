@@ -17,6 +17,10 @@
 //      with two and a flip, a side bit (1: the edge v3 v1, 0: the edge v2 v3). A flipped
 //      edge (a, b) between fine faces (a, b, p) and (b, a, q) becomes (p, q): the faces
 //      become (a, q, p) and (q, b, p).
+// Steps 1-3 (refineVertices) give the new vertices; steps 4-5 (refineFaces) the fine faces.
+// When the level's geometry predicts from the coarse mesh only, its positions are decoded
+// between the two, and steps 4-5 are coded with contexts from the new vertices' positions
+// (spec/bitstream.md 2.4 and 6.1); otherwise steps 4-5 come first, with the coarse contexts.
 // New vertices are numbered after the coarse ones: edge vertices in the order their edges are
 // visited, then face centres in face order.
 // Each coarse face is replaced in place by its sub-faces (1, 2, 3 or 4), faces in order.
@@ -48,7 +52,24 @@ struct RefinementModels {
   BitModel flipOne[10];
   BitModel flipTwo[75];
   BitModel side[3];
+  // The same decisions coded after the level's positions (see above), each context split by
+  // a ratio of squared lengths of the new vertices' level in kRatioBuckets (ratioBucket):
+  // the diagonal's by the two diagonals, near x 6 + bucket; the flip's by the candidate
+  // whose new edge is shortest relative to its old one, with one candidate unsplit x 6 +
+  // bucket, with two 12 + (unsplit faces beyond) x 6 + bucket; the side's by the two
+  // candidates' ratios, side context x 6 + bucket. (Meshes tend to the shorter diagonal: on
+  // the corpus these decisions cost a quarter less, 0.75 % of the streams at 12 bits.)
+  static constexpr int kRatioBuckets = 6;
+  BitModel diagonalByLength[2 * kRatioBuckets];
+  BitModel flipByLength[5 * kRatioBuckets];
+  BitModel sideByLength[3 * kRatioBuckets];
 };
+
+// Where x / y falls among 1/4, 1/2, 1, 2 and 4 (0: below 1/4, ..., 5: at least 4), for
+// x, y < 2^64, without overflow.
+inline int ratioBucket(uint64_t x, uint64_t y) {
+  return x < (y >> 2) ? 0 : x < (y >> 1) ? 1 : x < y ? 2 : (x >> 1) < y ? 3 : (x >> 2) < y ? 4 : 5;
+}
 
 struct RefinedLevel {
   std::vector<uint32_t> triangles;    // the finer mesh
@@ -119,10 +140,25 @@ inline void levelLengths(const std::vector<uint32_t>& tri, const std::vector<int
   out->mean = tri.empty() ? 0 : static_cast<int64_t>(total / tri.size());
 }
 
+// What the second phase of a refinement (refineFaces) takes from the first (refineVertices).
+struct RefinementProgress {
+  LevelLengths lengths;             // of the coarse level (not for a regular level)
+  std::vector<int32_t> centre;      // per coarse face: its centre vertex, or -1
+  std::vector<uint8_t> splitCount;  // per coarse face: its split edges
+  std::vector<uint32_t> oneSplit;   // the faces with one split edge, in order
+  size_t fineFaces = 0;
+  bool notPaired = false;           // see refineVertices
+  uint32_t vertices = 0;            // of the fine level
+  int bits = 0;
+};
+
+// Steps 1-3 of a refinement: the regular flag, split bits and centre bits; `out` gets the
+// new vertices (splitEdge, centreFace, edgeVertex, regular), `progress` what steps 4-5
+// need. False when the finer mesh would exceed the decoder limits (corrupt stream).
 template <class Symbols>
-bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
-            const std::vector<int32_t>& positions, int bits, RefinementModels& models, Symbols& symbols,
-            RefinedLevel* out) {
+bool refineVertices(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
+                    const std::vector<int32_t>& positions, int bits, RefinementModels& models, Symbols& symbols,
+                    RefinementProgress* progress, RefinedLevel* out) {
   const size_t halfEdges = coarse.size();
   const int32_t* ctwin = topo.twin.data();
   // mid[h]: the new vertex on half-edge h's edge, or -1.
@@ -132,9 +168,10 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   out->centreFace.clear();
   out->regular = symbols.regular(models.regular) != 0;
   const bool regular = out->regular;
+  progress->bits = bits;
 
   uint32_t next = vertexCount;
-  LevelLengths lengths;
+  LevelLengths& lengths = progress->lengths;
   if (!regular) levelLengths(coarse, positions, bits, &lengths);
   const uint8_t* rank = lengths.rank.data();
   // Locals, so that the compiler need not reload them after every symbol (the coder's stores
@@ -200,9 +237,12 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
 
   // Centre bits, and the number of fine faces each coarse face becomes.
   const size_t faceCount = halfEdges / 3;
-  std::vector<int32_t> centre(faceCount, -1);
-  std::vector<uint8_t> splitCount(faceCount);
-  std::vector<uint32_t> oneSplit(faceCount);  // the faces with one split edge, in order
+  std::vector<int32_t>& centre = progress->centre;
+  std::vector<uint8_t>& splitCount = progress->splitCount;
+  std::vector<uint32_t>& oneSplit = progress->oneSplit;
+  centre.assign(faceCount, -1);
+  splitCount.resize(faceCount);
+  oneSplit.resize(faceCount);
   size_t oneSplitCount = 0;
   size_t fineFaces = 0;
   for (size_t f = 0; f < faceCount; ++f) {
@@ -219,13 +259,44 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
     }
     fineFaces += centre[f] >= 0 ? 3 : count + 1;
   }
+  oneSplit.resize(oneSplitCount);
+  if (fineFaces > kMaxTriangles) return false;
+  progress->fineFaces = fineFaces;
+  progress->notPaired = notPaired;
+  progress->vertices = next;
+  return true;
+}
+
+// Steps 4-5 of a refinement: the diagonal bits as the fine faces are made, their adjacency,
+// and the edge flips. With `finePositions` (the positions of the fine level's vertices,
+// new ones included) the decisions take their contexts from lengths between them (the
+// ...ByLength models); without, from the coarse lengths only. False on a flip of an edge
+// that is not there (corrupt stream).
+template <class Symbols>
+bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, RefinementModels& models, Symbols& symbols,
+                 const RefinementProgress& progress, const int32_t* finePositions, RefinedLevel* out) {
+  const size_t halfEdges = coarse.size();
+  const size_t faceCount = halfEdges / 3;
+  const int32_t* ctwin = topo.twin.data();
+  const int32_t* mid = out->edgeVertex.data();
+  const uint8_t* rank = progress.lengths.rank.data();
+  const std::vector<int32_t>& centre = progress.centre;
+  const std::vector<uint8_t>& splitCount = progress.splitCount;
+  const std::vector<uint32_t>& oneSplit = progress.oneSplit;
+  const size_t fineFaces = progress.fineFaces;
+  const bool notPaired = progress.notPaired;
+  const uint32_t next = progress.vertices;
+  // Squared lengths between fine vertices, shifted below 2^32 as LevelLengths::shifted.
+  const int lengthShift = std::max(0, 2 * progress.bits - 30);
+  auto fineLength = [&](uint32_t a, uint32_t b) {
+    return static_cast<uint64_t>(squaredLength(finePositions, a, b)) >> lengthShift;
+  };
 
   // The finer mesh and its adjacency, from the structure of each refinement pattern: the
   // sub-faces of a coarse face meet along known edges, and across a coarse edge the fine
   // half-edges running along it (one, or two halves around its new vertex) meet those of the
   // face across. along[2h + part] is the fine half-edge on part 0 (from the start of coarse
   // half-edge h to its new vertex, or to its end) or part 1 (new vertex to end).
-  if (fineFaces > kMaxTriangles) return false;
   std::vector<uint32_t>& ft = out->triangles;
   std::vector<int32_t>& twin = out->topology.twin;
   ft.resize(3 * fineFaces);
@@ -296,7 +367,11 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       // Diagonal v2-m13 is the shorter (at the midpoints) exactly when v2v3 is shorter than
       // v3v1, which is when v3v1 has the higher rank in the face (ties give equal ranks).
       const int nearer = rank[f + i2] > rank[f + i1];
-      if (symbols.diagonal(models.diagonal[nearer], v1, v2, m13, m23) == 0) {
+      BitModel& diagonalModel =
+          finePositions ? models.diagonalByLength[nearer * RefinementModels::kRatioBuckets +
+                                                  ratioBucket(fineLength(v1, m23), fineLength(v2, m13))]
+                        : models.diagonal[nearer];
+      if (symbols.diagonal(diagonalModel, v1, v2, m13, m23) == 0) {
         const int32_t s1 = emit(v1, v2, m13), s2 = emit(m23, m13, v2);
         al[2 * i] = s1, al[2 * i2 + 1] = s1 + 2, al[2 * i1] = s2 + 2;
         link(s0 + 1, s2);
@@ -342,7 +417,12 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
         if (out->triangles[3 * s + k] == a && out->triangles[3 * s + (k + 1) % 3] == b) return s;
     return -1;
   };
-  for (size_t k = 0; k < oneSplitCount; ++k) {
+  // The corner of fine face s that is neither a nor b (s holds the edge a-b).
+  auto apexOf = [&](int64_t s, uint32_t a, uint32_t b) {
+    const uint32_t* t = &out->triangles[3 * s];
+    return t[0] != a && t[0] != b ? t[0] : t[1] != a && t[1] != b ? t[1] : t[2];
+  };
+  for (size_t k = 0; k < oneSplit.size(); ++k) {
     const size_t f = oneSplit[k];
     if (involved[f]) continue;
     const size_t h0 = 3 * f;
@@ -364,15 +444,37 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
       rankSum[k] = rank[cands[k]] + rank[t];
       unsplitBeyond[k] = splitCount[static_cast<size_t>(t) / 3] == 0;
     }
+    // With positions: per candidate, the squared lengths of its edge (a, b) and of the edge
+    // (p, q) between the apices of its two fine faces, which a flip would make.
+    uint64_t oldLength[2], newLength[2];
+    int bucket = RefinementModels::kRatioBuckets - 1;
+    if (finePositions) {
+      for (int k = 0; k < count; ++k) {
+        const uint32_t a = edges[2 * k], b = edges[2 * k + 1];
+        const int64_t f1 = subFaceWith(f, a, b), f2 = subFaceWith(static_cast<size_t>(topo.twin[cands[k]]) / 3, b, a);
+        if (f1 < 0 || f2 < 0) return false;
+        const uint32_t p = apexOf(f1, a, b), q = apexOf(f2, a, b);
+        oldLength[k] = fineLength(a, b);
+        newLength[k] = fineLength(p, q);
+        bucket = std::min(bucket, ratioBucket(newLength[k], oldLength[k]));
+      }
+    }
+    constexpr int kBuckets = RefinementModels::kRatioBuckets;
     BitModel& flipModel =
-        count == 1 ? models.flipOne[rankSum[0] * 2 + unsplitBeyond[0]]
-                   : models.flipTwo[(std::max(rankSum[0], rankSum[1]) * 5 + std::min(rankSum[0], rankSum[1])) * 3 +
-                                    unsplitBeyond[0] + unsplitBeyond[1]];
+        finePositions ? models.flipByLength[(count == 1 ? unsplitBeyond[0] : 2 + unsplitBeyond[0] + unsplitBeyond[1]) * kBuckets + bucket]
+        : count == 1 ? models.flipOne[rankSum[0] * 2 + unsplitBeyond[0]]
+                     : models.flipTwo[(std::max(rankSum[0], rankSum[1]) * 5 + std::min(rankSum[0], rankSum[1])) * 3 +
+                                      unsplitBeyond[0] + unsplitBeyond[1]];
     if (!symbols.flip(flipModel, edges, count)) continue;
     int32_t chosen = cands[0];
     if (count == 2) {  // (rankSum[1] is only set with two candidates)
       const int sideContext = rankSum[0] > rankSum[1] ? 0 : rankSum[0] == rankSum[1] ? 1 : 2;
-      if (!symbols.side(models.side[sideContext], edges)) chosen = cands[1];
+      // The candidates' ratios new / old compared by cross products (each factor < 2^32).
+      BitModel& sideModel =
+          finePositions ? models.sideByLength[sideContext * kBuckets +
+                                              ratioBucket(newLength[0] * oldLength[1], newLength[1] * oldLength[0])]
+                        : models.side[sideContext];
+      if (!symbols.side(sideModel, edges)) chosen = cands[1];
     }
     const size_t g = static_cast<size_t>(topo.twin[chosen]) / 3;
     const uint32_t a = coarse[chosen], b = coarse[nextHalfEdge(chosen)];
@@ -419,6 +521,16 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
   for (size_t e = 0; e < fineHalfEdges; ++e)
     if (ftwin[e] < 0) vertexEdge[ftri[e]] = static_cast<int32_t>(e);
   return true;
+}
+
+// Both phases, steps 4-5 with the coarse contexts.
+template <class Symbols>
+bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
+            const std::vector<int32_t>& positions, int bits, RefinementModels& models, Symbols& symbols,
+            RefinedLevel* out) {
+  RefinementProgress progress;
+  return refineVertices(coarse, topo, vertexCount, positions, bits, models, symbols, &progress, out) &&
+         refineFaces(coarse, topo, models, symbols, progress, nullptr, out);
 }
 
 }  // namespace wavemesh

@@ -16,7 +16,7 @@
 namespace wavemesh {
 
 constexpr uint8_t kMagic[4] = {'W', 'M', 'S', 'H'};
-constexpr uint8_t kVersion = 5;
+constexpr uint8_t kVersion = 6;
 
 // Sub-stream kinds.
 enum SubStreamKind : uint8_t {
