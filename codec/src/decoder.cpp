@@ -130,6 +130,8 @@ struct StreamDecoder::State {
       return corrupt(k, kBadRefinement);
     if (!decodeLevelGeometryValues(geom, geometryModels, level, header, &positions))
       return corrupt(k, "position outside the grid");
+    // Freed before the faces are made, so that the level's peak memory is not the sum.
+    header = LevelGeometryHeader();
     if (!facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, positions.data(), &refined))
       return corrupt(k, kBadRefinement);
     triangles = std::move(refined.triangles);

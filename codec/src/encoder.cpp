@@ -301,29 +301,8 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
       if (ok) {
         for (size_t k = coarseVertices; k < w->decToGlobal.size(); ++k)
           pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
-        const LevelGeometry level{current, topo, refined, refined.topology, bits};
-        const GeometryModels modelsBefore = geometryModels;
-        bool facesFirst = encodeLevelGeometry(geometryModels, level, pos, midpointOnly, false, &geom);
-        if (facesFirst) {
-          // Fine rules give up the faces' contexts from the positions: the level is coded
-          // again without them, and the smaller of the two kept (faces' decisions costed).
-          GeometryModels coarseModels = modelsBefore;
-          std::vector<uint8_t> coarseGeom;
-          encodeLevelGeometry(coarseModels, level, pos, midpointOnly, true, &coarseGeom);
-          auto facesCost = [&](const int32_t* finePositions) {
-            RefinementModels copy = refinementModels;
-            BitCost cost;
-            EncoderSymbols<BitCost> costed{cost, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine, regular};
-            RefinedLevel scratch = refined;
-            refineFaces(current, topo, copy, costed, progress, finePositions, &scratch);
-            return cost.total;
-          };
-          if (256 * 8 * coarseGeom.size() + facesCost(pos.data()) <= 256 * 8 * geom.size() + facesCost(nullptr)) {
-            geom.swap(coarseGeom);
-            geometryModels = coarseModels;
-            facesFirst = false;
-          }
-        }
+        const bool facesFirst =
+            encodeLevelGeometry(geometryModels, {current, topo, refined, refined.topology, bits}, pos, midpointOnly, &geom);
         ok = refineFaces(current, topo, refinementModels, symbols, progress, facesFirst ? nullptr : pos.data(), &refined);
       }
       rc.finish();

@@ -459,7 +459,7 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
 }  // namespace
 
 bool encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const std::vector<int32_t>& pos,
-                         bool midpointOnly, bool coarseOnly, std::vector<uint8_t>* out) {
+                         bool midpointOnly, std::vector<uint8_t>* out) {
   const GeometryModels plainStart = models;
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
@@ -534,7 +534,7 @@ bool encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
       }
     };
     tryEach(&LevelChoice::stencil, kStencilCount);
-    tryEach(&LevelChoice::rule, coarseOnly ? 1 : kFineRuleCount);
+    tryEach(&LevelChoice::rule, kFineRuleCount);
     tryEach(&LevelChoice::correction, kCorrectionCount);
     // The link changes only the normal-most values, coded with models of their own: the
     // links are compared on those alone, from the sample's residuals under the best so far.

@@ -107,10 +107,9 @@ bool usesFineMesh(const LevelChoice* choice, const bool* present);
 // Encoder: picks the cheapest predictors (or, with `midpointOnly`, the midpoint without
 // correction or link), and writes them and the residuals as the level's geometry
 // sub-stream into `out`. `positions` holds the coarse vertices followed by the new ones
-// (their actual positions). With `coarseOnly` no fine rule is tried. Returns usesFineMesh()
-// of the choices written.
+// (their actual positions). Returns usesFineMesh() of the choices written.
 bool encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const std::vector<int32_t>& positions,
-                         bool midpointOnly, bool coarseOnly, std::vector<uint8_t>* out);
+                         bool midpointOnly, std::vector<uint8_t>* out);
 
 // The start of a level's geometry sub-stream: precision and choices, with what the
 // prediction of every new vertex needs from the coarse mesh.

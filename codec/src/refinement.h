@@ -260,6 +260,7 @@ bool refineVertices(const std::vector<uint32_t>& coarse, const Topology& topo, u
     fineFaces += centre[f] >= 0 ? 3 : count + 1;
   }
   oneSplit.resize(oneSplitCount);
+  std::vector<uint32_t>().swap(lengths.shifted);  // only the ranks are read after this
   if (fineFaces > kMaxTriangles) return false;
   progress->fineFaces = fineFaces;
   progress->notPaired = notPaired;
@@ -417,10 +418,12 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
         if (out->triangles[3 * s + k] == a && out->triangles[3 * s + (k + 1) % 3] == b) return s;
     return -1;
   };
-  // The corner of fine face s that is neither a nor b (s holds the edge a-b).
-  auto apexOf = [&](int64_t s, uint32_t a, uint32_t b) {
+  // The corner of fine face s two after its first corner equal to `first`: the apex
+  // across the edge leaving `first`, as the flip below takes it.
+  auto apexAfter = [&](int64_t s, uint32_t first) {
     const uint32_t* t = &out->triangles[3 * s];
-    return t[0] != a && t[0] != b ? t[0] : t[1] != a && t[1] != b ? t[1] : t[2];
+    const int k = t[0] == first ? 0 : t[1] == first ? 1 : 2;
+    return t[(k + 2) % 3];
   };
   for (size_t k = 0; k < oneSplit.size(); ++k) {
     const size_t f = oneSplit[k];
@@ -453,7 +456,7 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
         const uint32_t a = edges[2 * k], b = edges[2 * k + 1];
         const int64_t f1 = subFaceWith(f, a, b), f2 = subFaceWith(static_cast<size_t>(topo.twin[cands[k]]) / 3, b, a);
         if (f1 < 0 || f2 < 0) return false;
-        const uint32_t p = apexOf(f1, a, b), q = apexOf(f2, a, b);
+        const uint32_t p = apexAfter(f1, a), q = apexAfter(f2, b);
         oldLength[k] = fineLength(a, b);
         newLength[k] = fineLength(p, q);
         bucket = std::min(bucket, ratioBucket(newLength[k], oldLength[k]));
