@@ -48,6 +48,14 @@ int modeBit(const std::vector<uint8_t>& payload) {
   return rc.decode(model);
 }
 
+// The base geometry's coding: 0 from the previous vertex, 1 from the triangles, 2 raw (its
+// first two bits, 4.2).
+int geometryMode(const std::vector<uint8_t>& payload) {
+  wavemesh::RangeDecoder rc(payload.data(), payload.size());
+  wavemesh::BitModel raw, predicted;
+  return rc.decode(raw) ? 2 : rc.decode(predicted);
+}
+
 TEST(BaseCoding, BothCodingsRoundTrip) {
   const std::vector<wavemesh::Mesh> bases = {
       wavemesh_test::triangleSoup(1, 7),  // one triangle: nothing to gain, the plain codings
@@ -56,7 +64,7 @@ TEST(BaseCoding, BothCodingsRoundTrip) {
       wavemesh_test::randomIrregular(2000, 5),
       wavemesh_test::loopSubdividedIcosahedron(2),
   };
-  int connectivityModes[2] = {0, 0}, geometryModes[2] = {0, 0};
+  int connectivityModes[2] = {0, 0}, geometryModes[3] = {0, 0, 0};
   for (size_t i = 0; i < bases.size(); ++i) {
     SCOPED_TRACE("base " + std::to_string(i));
     for (int bits : {8, 14, 24}) {
@@ -73,12 +81,12 @@ TEST(BaseCoding, BothCodingsRoundTrip) {
       EXPECT_EQ(decodedTris, tris);
       ++connectivityModes[modeBit(connectivity)];
 
-      const std::vector<uint8_t> geometry = wavemesh::encodeBaseGeometry(positions, tris);
+      const std::vector<uint8_t> geometry = wavemesh::encodeBaseGeometry(positions, tris, bits);
       std::vector<int32_t> decodedPositions;
       ASSERT_TRUE(wavemesh::decodeBaseGeometry(geometry.data(), geometry.size(), vertices, bits, tris,
                                                &decodedPositions));
       EXPECT_EQ(decodedPositions, positions);
-      ++geometryModes[modeBit(geometry)];
+      ++geometryModes[geometryMode(geometry)];
 
     }
   }
@@ -87,6 +95,7 @@ TEST(BaseCoding, BothCodingsRoundTrip) {
   EXPECT_GT(connectivityModes[1], 0);
   EXPECT_GT(geometryModes[0], 0);
   EXPECT_GT(geometryModes[1], 0);
+  EXPECT_GT(geometryModes[2], 0);
 }
 
 TEST(SideCoding, SideTrianglesOfEveryPatternRoundTrip) {

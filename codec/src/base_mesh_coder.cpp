@@ -40,6 +40,8 @@ class RecentVertices {
   int count_ = 0;
 };
 struct BaseGeometryModels {
+  BitModel raw;        // 1: every coordinate in `bits` raw bits (a small base: models that
+                       // have not learned cost more than the bits themselves)
   BitModel predicted;  // 1: from the base triangles (BasePredictions), 0: from the previous vertex
   SIntModel delta[3];
 };
@@ -189,11 +191,18 @@ bool decodeBaseConnectivity(const uint8_t* data, size_t size, uint32_t vertexCou
 }
 
 namespace {
-std::vector<uint8_t> encodeBaseGeometryAs(bool predicted, const std::vector<int32_t>& positions,
-                                          const std::vector<uint32_t>& tris) {
+// `predicted` as the BaseGeometryModels flag; `raw` codes every coordinate in `bits` raw bits.
+std::vector<uint8_t> encodeBaseGeometryAs(bool raw, bool predicted, const std::vector<int32_t>& positions,
+                                          const std::vector<uint32_t>& tris, int bits) {
   std::vector<uint8_t> out;
   RangeEncoder rc(&out);
   BaseGeometryModels m;
+  rc.encode(m.raw, raw);
+  if (raw) {
+    for (int32_t x : positions) rc.encodeRawBits(static_cast<uint32_t>(x), bits);
+    rc.finish();
+    return out;
+  }
   rc.encode(m.predicted, predicted);
   BasePredictions predictions(predicted, tris, positions);
   const uint32_t vertices = static_cast<uint32_t>(positions.size() / 3);
@@ -207,20 +216,27 @@ std::vector<uint8_t> encodeBaseGeometryAs(bool predicted, const std::vector<int3
 }
 }  // namespace
 
-std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions, const std::vector<uint32_t>& tris) {
-  std::vector<uint8_t> fromPrevious = encodeBaseGeometryAs(false, positions, tris);
-  std::vector<uint8_t> fromTriangles = encodeBaseGeometryAs(true, positions, tris);
-  return fromTriangles.size() < fromPrevious.size() ? fromTriangles : fromPrevious;
+std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions, const std::vector<uint32_t>& tris, int bits) {
+  std::vector<uint8_t> best = encodeBaseGeometryAs(false, false, positions, tris, bits);
+  for (const bool raw : {false, true}) {
+    std::vector<uint8_t> other = encodeBaseGeometryAs(raw, !raw, positions, tris, bits);
+    if (other.size() < best.size()) best.swap(other);
+  }
+  return best;
 }
 
 bool decodeBaseGeometry(const uint8_t* data, size_t size, uint32_t vertexCount, int bits,
                         const std::vector<uint32_t>& tris, std::vector<int32_t>* positions) {
-  if (uint64_t{vertexCount} * 3 + 1 > (uint64_t{size} + 16) * 8 * kDecisionsPerBit) return false;
+  if (uint64_t{vertexCount} * 3 + 2 > (uint64_t{size} + 16) * 8 * kDecisionsPerBit) return false;
   RangeDecoder rc(data, size);
   BaseGeometryModels m;
   const int64_t maxq = (int64_t{1} << bits) - 1;
   positions->clear();
   positions->reserve(size_t{vertexCount} * 3);
+  if (rc.decode(m.raw)) {  // each value below 2^bits: on the grid
+    for (size_t i = 0; i < size_t{vertexCount} * 3; ++i) positions->push_back(static_cast<int32_t>(rc.decodeRawBits(bits)));
+    return true;
+  }
   const bool predicted = rc.decode(m.predicted) != 0;
   BasePredictions predictions(predicted, tris, *positions);
   for (uint32_t v = 0; v < vertexCount; ++v) {

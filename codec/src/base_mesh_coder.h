@@ -18,9 +18,10 @@ std::vector<uint8_t> encodeBaseConnectivity(const std::vector<uint32_t>& tris);
 bool decodeBaseConnectivity(const uint8_t* data, size_t size, uint32_t vertexCount,
                             uint32_t triangleCount, std::vector<uint32_t>* tris);
 
-// `tris`: the base triangles, as decodeBaseConnectivity gives them. The encoder codes the
-// positions both ways (from the triangles, from the previous vertex) and keeps the smaller.
-std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions, const std::vector<uint32_t>& tris);
+// `tris`: the base triangles, as decodeBaseConnectivity gives them; `positions` on a grid of
+// `bits` bits. The encoder codes the positions three ways (from the triangles, from the
+// previous vertex, raw) and keeps the smallest.
+std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions, const std::vector<uint32_t>& tris, int bits);
 // Fails when a decoded coordinate falls outside the grid of `bits` bits.
 bool decodeBaseGeometry(const uint8_t* data, size_t size, uint32_t vertexCount, int bits,
                         const std::vector<uint32_t>& tris, std::vector<int32_t>* positions);

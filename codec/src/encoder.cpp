@@ -461,7 +461,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
                          &globalPositions[3 * written.decToGlobal[k]] + 3);
   std::vector<uint8_t> chunk0;
   appendSubStream(kBaseConnectivity, encodeBaseConnectivity(written.baseTriangles), &chunk0);
-  appendSubStream(kBaseGeometry, encodeBaseGeometry(basePositions, written.baseTriangles), &chunk0);
+  appendSubStream(kBaseGeometry, encodeBaseGeometry(basePositions, written.baseTriangles, options.position_bits), &chunk0);
   appendSubStream(kSideData, encodeSideData(side, options.position_bits), &chunk0);
 
   StreamHeader header;
