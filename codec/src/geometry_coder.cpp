@@ -14,8 +14,11 @@ constexpr size_t kSearchSample = 1024;  // vertices the encoder's predictor choi
 // decoded 14 % faster; without the charge they saved 0.05 % and 0.5 %). Blend: 1/2 bit per
 // vertex, since its decoding time goes with the vertices, not with the bits (against
 // 40/1024: 0.2 % smaller on the corpus, horse decodes 1.5 % slower; against 80/1024: 1 %
-// smaller, horse decodes 4.5 % slower, 1.44 to 1.46 times Draco cl10).
-constexpr uint64_t kDecodeWorkCharge = 40;
+// smaller, horse decodes 4.5 % slower, 1.44 to 1.46 times Draco cl10). Since version 6 the
+// parallelogram's charge is 60/1024: a fine rule also costs the faces' contexts from the
+// positions (refinement.h), and at 60 the corpus is 0.02 % smaller than at 40 (face 0.6 %),
+// horse decodes 0.6 % faster; a blend charge of 3/4 bit instead was 0.5 % larger.
+constexpr uint64_t kDecodeWorkCharge = 60;
 constexpr uint64_t kBlendChargePerVertex = 128;  // in 1/256 bit, BitCost's unit
 // Quarter units: 1/8 bit per vertex. They decode 4 to 5 % slower than whole units (horse,
 // bunny-34834, on every level), enough to take horse past 1.5 times Draco's decoding time;
