@@ -696,7 +696,7 @@ bool decodeVertices(RangeDecoder& rc, GeometryModels& models, const LevelGeometr
 
 }  // namespace
 
-bool decodeLevelGeometryHeader(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
+void decodeLevelGeometryHeader(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
                                const std::vector<int32_t>& pos, LevelGeometryHeader* header) {
   header->areas = coarseFaceAreas(g, pos);
   header->contexts = residualContexts(g, header->areas);
@@ -708,7 +708,6 @@ bool decodeLevelGeometryHeader(RangeDecoder& rc, GeometryModels& models, const L
   for (const ResidualContext& c : header->contexts) header->present[c.edgeClass] = true;
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
     if (header->present[cl]) header->choice[cl] = readChoice(rc, models, cl);
-  return true;
 }
 
 bool decodeLevelGeometryValues(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,

@@ -126,7 +126,7 @@ struct LevelGeometryHeader {
 // list, refineVertices), then the positions, appended to `positions` (which need the fine
 // faces too if the header usesFineMesh()). False if a decoded coordinate falls outside the
 // grid (corrupt stream).
-bool decodeLevelGeometryHeader(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
+void decodeLevelGeometryHeader(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
                                const std::vector<int32_t>& positions, LevelGeometryHeader* header);
 bool decodeLevelGeometryValues(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
                                const LevelGeometryHeader& header, std::vector<int32_t>* positions);

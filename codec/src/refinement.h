@@ -65,8 +65,8 @@ struct RefinementModels {
   BitModel sideByLength[3 * kRatioBuckets];
 };
 
-// Where x / y falls among 1/4, 1/2, 1, 2 and 4 (0: below 1/4, ..., 5: at least 4), for
-// x, y < 2^64, without overflow.
+// About where x / y falls among 1/4, 1/2, 1, 2 and 4: 0 if x < floor(y / 4), 1 if
+// x < floor(y / 2), 2 if x < y, 3 if x < 2 y, 4 if x < 4 y, else 5; for any x, y < 2^64.
 inline int ratioBucket(uint64_t x, uint64_t y) {
   return x < (y >> 2) ? 0 : x < (y >> 1) ? 1 : x < y ? 2 : (x >> 1) < y ? 3 : (x >> 2) < y ? 4 : 5;
 }
