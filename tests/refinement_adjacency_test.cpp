@@ -141,7 +141,7 @@ TEST(RefinementAdjacency, ContextsFromPositionsGiveTheSameMesh) {
                            static_cast<int32_t>(jitter() % 41) - 20);
         for (uint32_t f : refined.centreFace)
           for (int ax = 0; ax < 3; ++ax) fine.push_back(positions[3 * mesh.indices[3 * f] + ax]);
-        ASSERT_TRUE(wavemesh::refineFaces(mesh.indices, coarse, models, placed, progress, fine.data(), &refined));
+        ASSERT_TRUE(wavemesh::refineFaces(mesh.indices, coarse, models, placed, progress, fine.data(), true, &refined));
         EXPECT_EQ(refined.triangles, expected.triangles);
         EXPECT_EQ(refined.topology.twin, expected.topology.twin);
         EXPECT_EQ(placed.byCoarseLengths, 0);

@@ -105,10 +105,10 @@ std::vector<int64_t> coarseFaceAreas(const LevelGeometry& g, const std::vector<i
 // Normal of every coarse vertex for the Hermite stencil: the sum of the area vectors of its
 // faces (each shifted right by 2 * bits - 34 when bits > 17, so that sums over any valence
 // stay in 64 bits), scaled below 2^15.
-std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int64_t>& areas) {
+std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int64_t>& areas, size_t vertexCount) {
   const std::vector<uint32_t>& tri = g.coarse;
   const int shift = std::max(0, 2 * g.bits - 34);
-  std::vector<int64_t> n(3 * static_cast<size_t>(g.coarseTopo.vertexEdge.size()), 0);
+  std::vector<int64_t> n(3 * vertexCount, 0);
   for (size_t f = 0; f < tri.size(); f += 3) {
     int64_t fn[3] = {areas[f], areas[f + 1], areas[f + 2]};
     if (shift > 0)  // only above 17 bits
@@ -131,7 +131,7 @@ void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, 
   out->resize((splitEdge.size() + g.level.centreFace.size()) * 3);
   std::vector<int64_t> normals;
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
-    if (classStencil[cl] == kHermite && normals.empty()) normals = vertexNormals(g, areas);
+    if (classStencil[cl] == kHermite && normals.empty()) normals = vertexNormals(g, areas, pos.size() / 3);
   for (size_t k = 0; k < splitEdge.size(); ++k) {
     const int stencil = classStencil[contexts[k].edgeClass];
     const int32_t h = splitEdge[k];

@@ -120,6 +120,10 @@ struct LevelGeometryHeader {
   std::vector<int64_t> areas;                          // coarse faces' area vectors
   std::vector<ResidualContext> contexts;               // per new vertex
   bool usesFineMesh() const { return wavemesh::usesFineMesh(choice, present); }
+  // Whether the predictions read the fine mesh's stars (the parallelogram rule).
+  bool usesParallelogram() const {
+    return (present[0] && choice[0].rule == kParallelogram) || (present[1] && choice[1].rule == kParallelogram);
+  }
 };
 
 // Decoder, in two steps: the header (which needs only the coarse mesh and the new vertices'

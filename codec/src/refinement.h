@@ -271,11 +271,13 @@ bool refineVertices(const std::vector<uint32_t>& coarse, const Topology& topo, u
 // Steps 4-5 of a refinement: the diagonal bits as the fine faces are made, their adjacency,
 // and the edge flips. With `finePositions` (the positions of the fine level's vertices,
 // new ones included) the decisions take their contexts from lengths between them (the
-// ...ByLength models); without, from the coarse lengths only. False on a flip of an edge
-// that is not there (corrupt stream).
+// ...ByLength models); without, from the coarse lengths only. The fine topology's valence
+// and vertexEdge are filled only with `stars`: the next refinement reads only twins, and the
+// decoder needs the stars only for a parallelogram rule (two passes over the fine
+// half-edges, 2 % of its time). False on a flip of an edge that is not there (corrupt stream).
 template <class Symbols>
 bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, RefinementModels& models, Symbols& symbols,
-                 const RefinementProgress& progress, const int32_t* finePositions, RefinedLevel* out) {
+                 const RefinementProgress& progress, const int32_t* finePositions, bool stars, RefinedLevel* out) {
   const size_t halfEdges = coarse.size();
   const size_t faceCount = halfEdges / 3;
   const int32_t* ctwin = topo.twin.data();
@@ -508,6 +510,11 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
   // Valence and one outgoing half-edge per vertex (the boundary one if any, else the first).
   Topology& fine = out->topology;
   fine.triangles = &out->triangles;
+  if (!stars) {
+    fine.valence.clear();
+    fine.vertexEdge.clear();
+    return true;
+  }
   fine.valence.assign(next, 0);
   fine.vertexEdge.assign(next, -1);
   uint32_t* valence = fine.valence.data();
@@ -526,14 +533,14 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
   return true;
 }
 
-// Both phases, steps 4-5 with the coarse contexts.
+// Both phases, steps 4-5 with the coarse contexts, the fine topology complete.
 template <class Symbols>
 bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
             const std::vector<int32_t>& positions, int bits, RefinementModels& models, Symbols& symbols,
             RefinedLevel* out) {
   RefinementProgress progress;
   return refineVertices(coarse, topo, vertexCount, positions, bits, models, symbols, &progress, out) &&
-         refineFaces(coarse, topo, models, symbols, progress, nullptr, out);
+         refineFaces(coarse, topo, models, symbols, progress, nullptr, true, out);
 }
 
 }  // namespace wavemesh
