@@ -141,9 +141,21 @@ TEST(RefinementAdjacency, ContextsFromPositionsGiveTheSameMesh) {
                            static_cast<int32_t>(jitter() % 41) - 20);
         for (uint32_t f : refined.centreFace)
           for (int ax = 0; ax < 3; ++ax) fine.push_back(positions[3 * mesh.indices[3 * f] + ax]);
-        ASSERT_TRUE(wavemesh::refineFaces(mesh.indices, coarse, models, placed, progress, fine.data(), true, &refined));
+        ASSERT_TRUE(wavemesh::refineFaces(mesh.indices, coarse, models, placed, progress, fine.data(),
+                                          wavemesh::FineAdjacency::kTwinsAndStars, &refined));
         EXPECT_EQ(refined.triangles, expected.triangles);
         EXPECT_EQ(refined.topology.twin, expected.topology.twin);
+        // Without the fine adjacency (after a decode's last level) the same faces, flips included.
+        std::mt19937 third = start;
+        CountingSymbols bare;
+        bare.rng = &third, bare.percent = percent, bare.models = &models;
+        wavemesh::RefinedLevel faces;
+        wavemesh::RefinementProgress progressBare;
+        ASSERT_TRUE(wavemesh::refineVertices(mesh.indices, coarse, vertices, positions, 14, models, bare, &progressBare, &faces));
+        ASSERT_TRUE(wavemesh::refineFaces(mesh.indices, coarse, models, bare, progressBare, fine.data(),
+                                          wavemesh::FineAdjacency::kNone, &faces));
+        EXPECT_EQ(faces.triangles, expected.triangles);
+        EXPECT_TRUE(faces.topology.twin.empty());
         EXPECT_EQ(placed.byCoarseLengths, 0);
         EXPECT_EQ(placed.byLength, plain.byCoarseLengths);
         withFlips += placed.byLength > 0;

@@ -46,7 +46,8 @@ struct StreamDecoder::State {
   int levelsDecoded = 0;
   int maxLevels = -1;    // stop after this many levels (decode() of a coarse level); -1: all
   std::vector<uint32_t> triangles;
-  Topology topology;  // of `triangles`: its twins (valence and vertexEdge not kept, see refineFaces)
+  Topology topology;  // of `triangles`: its twins (not after the last level; valence and
+                      // vertexEdge not kept, see refineFaces)
   std::vector<int32_t> positions;
   SideData side;
   RefinementModels refinementModels;
@@ -126,14 +127,18 @@ struct StreamDecoder::State {
     LevelGeometryHeader header;
     decodeLevelGeometryHeader(geom, geometryModels, level, positions, &header);
     const bool facesFirst = header.usesFineMesh();
-    if (facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, nullptr,
-                                   header.usesParallelogram(), &refined))
+    // After the last level to decode nothing reads the fine adjacency (refinement.h).
+    const bool last = k + 1 == levelCount() || k + 1 == maxLevels;
+    const FineAdjacency adjacency = facesFirst && header.usesParallelogram() ? FineAdjacency::kTwinsAndStars
+                                    : last                                     ? FineAdjacency::kNone
+                                                                               : FineAdjacency::kTwins;
+    if (facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, nullptr, adjacency, &refined))
       return corrupt(k, kBadRefinement);
     if (!decodeLevelGeometryValues(geom, geometryModels, level, header, &positions))
       return corrupt(k, "position outside the grid");
     // Freed before the faces are made, so that the level's peak memory is not the sum.
     header = LevelGeometryHeader();
-    if (!facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, positions.data(), false, &refined))
+    if (!facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, positions.data(), adjacency, &refined))
       return corrupt(k, kBadRefinement);
     triangles = std::move(refined.triangles);
     topology = std::move(refined.topology);

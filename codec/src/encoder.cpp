@@ -296,14 +296,16 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
       EncoderSymbols<SilentCoder> unwritten{silent, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine, regular};
       RefinementProgress progress;
       ok = refineVertices(current, topo, coarseVertices, pos, bits, refinementModels, symbols, &progress, &refined);
-      ok = ok && refineFaces(current, topo, refinementModels, unwritten, progress, nullptr, true, &refined);
+      ok = ok && refineFaces(current, topo, refinementModels, unwritten, progress, nullptr, FineAdjacency::kTwinsAndStars,
+                             &refined);
       ok = ok && sameMesh(refined.triangles, w->decToGlobal, globalToFine, fineLocal, fineTopo);
       if (ok) {
         for (size_t k = coarseVertices; k < w->decToGlobal.size(); ++k)
           pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
         const bool facesFirst =
             encodeLevelGeometry(geometryModels, {current, topo, refined, refined.topology, bits}, pos, midpointOnly, &geom);
-        ok = refineFaces(current, topo, refinementModels, symbols, progress, facesFirst ? nullptr : pos.data(), true, &refined);
+        ok = refineFaces(current, topo, refinementModels, symbols, progress, facesFirst ? nullptr : pos.data(),
+                         FineAdjacency::kTwinsAndStars, &refined);
       }
       rc.finish();
     }

@@ -268,16 +268,22 @@ bool refineVertices(const std::vector<uint32_t>& coarse, const Topology& topo, u
   return true;
 }
 
-// Steps 4-5 of a refinement: the diagonal bits as the fine faces are made, their adjacency,
-// and the edge flips. With `finePositions` (the positions of the fine level's vertices,
-// new ones included) the decisions take their contexts from lengths between them (the
-// ...ByLength models); without, from the coarse lengths only. The fine topology's valence
-// and vertexEdge are filled only with `stars`: the next refinement reads only twins, and the
-// decoder needs the stars only for a parallelogram rule (two passes over the fine
-// half-edges, 2 % of its time). False on a flip of an edge that is not there (corrupt stream).
+// How much of the fine topology refineFaces makes: the next refinement reads only the twins,
+// the parallelogram rule the stars (valence and vertexEdge) too, and after the last level of
+// a decode nothing reads either (the twins of the finest level, the largest, were about 5 %
+// of the decoder's time, the stars 2 %).
+enum class FineAdjacency { kNone, kTwins, kTwinsAndStars };
+
+// Steps 4-5 of a refinement: the diagonal bits as the fine faces are made, their adjacency
+// (as much as `adjacency` asks for), and the edge flips. With `finePositions` (the positions
+// of the fine level's vertices, new ones included) the decisions take their contexts from
+// lengths between them (the ...ByLength models); without, from the coarse lengths only.
+// False on a flip of an edge that is not there (corrupt stream).
 template <class Symbols>
 bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, RefinementModels& models, Symbols& symbols,
-                 const RefinementProgress& progress, const int32_t* finePositions, bool stars, RefinedLevel* out) {
+                 const RefinementProgress& progress, const int32_t* finePositions, FineAdjacency adjacency,
+                 RefinedLevel* out) {
+  const bool twins = adjacency != FineAdjacency::kNone;
   const size_t halfEdges = coarse.size();
   const size_t faceCount = halfEdges / 3;
   const int32_t* ctwin = topo.twin.data();
@@ -303,8 +309,12 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
   std::vector<uint32_t>& ft = out->triangles;
   std::vector<int32_t>& twin = out->topology.twin;
   ft.resize(3 * fineFaces);
-  twin.assign(3 * fineFaces, -1);
-  std::vector<int32_t> along(2 * halfEdges, -1);
+  if (twins)
+    twin.assign(3 * fineFaces, -1);
+  else
+    twin.clear();
+  std::vector<int32_t> along(twins ? 2 * halfEdges : 0, -1);
+  int32_t unusedAlong[6];  // the sub-faces' writes to `along` land here without twins
   int32_t written = 0;
   auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
     ft[written] = a;
@@ -314,6 +324,7 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
     return written - 3;  // its first half-edge
   };
   auto link = [&](int32_t a, int32_t b) {
+    if (!twins) return;
     twin[a] = b;
     twin[b] = a;
   };
@@ -334,7 +345,7 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
     const uint32_t v[3] = {coarse[f], coarse[f + 1], coarse[f + 2]};
     const int32_t m[3] = {mid[f], mid[f + 1], mid[f + 2]};  // m[i] on edge v[i] v[i+1]
     const int splits = splitCount[f / 3];
-    int32_t* al = &along[2 * f];  // al[2i + part]: along coarse edge i of this face
+    int32_t* al = twins ? &along[2 * f] : unusedAlong;  // al[2i + part]: along coarse edge i of this face
     if (splits == 0 && centre[f / 3] >= 0) {
       const uint32_t c = static_cast<uint32_t>(centre[f / 3]);
       const int32_t s0 = emit(v[0], v[1], c), s1 = emit(v[1], v[2], c), s2 = emit(v[2], v[0], c);
@@ -386,7 +397,7 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
         link(s1 + 2, s2 + 1);
       }
     }
-    if (notPaired) continue;
+    if (notPaired || !twins) continue;
     // Across the face's edges whose twin (the lower half-edge) was emitted before.
     for (int i = 0; i < 3; ++i) {
       const int32_t h = static_cast<int32_t>(f) + i;
@@ -396,7 +407,7 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
     }
   }
   // With unpaired twins, the reference order: a pass of its own, from each lower half-edge.
-  for (size_t h = 0; h < halfEdges && notPaired; ++h) {
+  for (size_t h = 0; h < halfEdges && notPaired && twins; ++h) {
     const int32_t t = topo.twin[h];
     if (t < static_cast<int32_t>(h)) continue;  // boundary, or done from the twin
     linkAcross(&along[2 * h], &along[2 * t], mid[h] >= 0);
@@ -491,12 +502,13 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
     // t1 = (a, b, p) and t2 = (b, a, q) up to rotation; k1, k2: the corners of a and b.
     const int k1 = t1[0] == a ? 0 : t1[1] == a ? 1 : 2, k2 = t2[0] == b ? 0 : t2[1] == b ? 1 : 2;
     const int32_t e1 = static_cast<int32_t>(3 * f1), e2 = static_cast<int32_t>(3 * f2);
-    const int32_t bp = twin[e1 + (k1 + 1) % 3], pa = twin[e1 + (k1 + 2) % 3];  // outside t1
-    const int32_t aq = twin[e2 + (k2 + 1) % 3], qb = twin[e2 + (k2 + 2) % 3];  // outside t2
+    const int32_t bp = twins ? twin[e1 + (k1 + 1) % 3] : -1, pa = twins ? twin[e1 + (k1 + 2) % 3] : -1;  // outside t1
+    const int32_t aq = twins ? twin[e2 + (k2 + 1) % 3] : -1, qb = twins ? twin[e2 + (k2 + 2) % 3] : -1;  // outside t2
     const uint32_t p = t1[(k1 + 2) % 3], q = t2[(k2 + 2) % 3];
     t1[0] = a, t1[1] = q, t1[2] = p;  // a->q, q->p, p->a
     t2[0] = q, t2[1] = b, t2[2] = p;  // q->b, b->p, p->q
     auto relink = [&](int32_t x, int32_t y) {
+      if (!twins) return;
       twin[x] = y;
       if (y >= 0) twin[y] = x;
     };
@@ -510,7 +522,7 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
   // Valence and one outgoing half-edge per vertex (the boundary one if any, else the first).
   Topology& fine = out->topology;
   fine.triangles = &out->triangles;
-  if (!stars) {
+  if (adjacency != FineAdjacency::kTwinsAndStars) {
     fine.valence.clear();
     fine.vertexEdge.clear();
     return true;
@@ -540,7 +552,7 @@ bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t 
             RefinedLevel* out) {
   RefinementProgress progress;
   return refineVertices(coarse, topo, vertexCount, positions, bits, models, symbols, &progress, out) &&
-         refineFaces(coarse, topo, models, symbols, progress, nullptr, true, out);
+         refineFaces(coarse, topo, models, symbols, progress, nullptr, FineAdjacency::kTwinsAndStars, out);
 }
 
 }  // namespace wavemesh
