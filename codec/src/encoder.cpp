@@ -3,6 +3,8 @@
 // symbols answered from the pyramid, checking every level against the mesh it must give.
 #include <algorithm>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "base_mesh_coder.h"
 #include "entropy.h"
@@ -87,7 +89,7 @@ std::vector<uint32_t> toManifoldIds(std::vector<uint32_t> tris, const std::vecto
 }
 
 // Answers the refinement's questions from the pyramid and writes them (see refinement.h)
-// with a RangeEncoder, or not at all with a SilentCoder.
+// with a RangeEncoder, or keeps them with a DecisionRecorder.
 template <class Coder>
 struct EncoderSymbols {
   Coder& rc;
@@ -152,8 +154,14 @@ struct EncoderSymbols {
   }
 };
 
-struct SilentCoder {
-  void encode(BitModel&, int) {}
+// Keeps the decisions given to it, to be coded later in the same order and with the same
+// models (which it leaves as they are).
+struct DecisionRecorder {
+  std::vector<std::pair<BitModel*, uint8_t>> decisions;
+  void encode(BitModel& m, int bit) { decisions.push_back({&m, static_cast<uint8_t>(bit)}); }
+  void replay(RangeEncoder* rc) const {
+    for (const auto& d : decisions) rc->encode(*d.first, d.second);
+  }
 };
 
 uint32_t edgeCount(const Topology& topo) {
@@ -286,17 +294,17 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
           }
         centres.build(static_cast<uint32_t>(fineIds.size()), a, b, v);
       }
-      // Steps 1-3 coded; the faces (steps 4-5) made once without coding, for the check and
-      // for the geometry, whose choices say whether they are coded before it or after it
-      // with contexts from its positions (refinement.h); then coded.
+      // Steps 1-3 coded; the faces (steps 4-5) made with their decisions kept, for the check
+      // and for the geometry, whose choices say whether they are coded before it (the kept
+      // decisions) or after it with contexts from its positions (refinement.h: made again).
       RangeEncoder rc(&conn);
       const bool regular = splits.size() == edgeCount(topo) && centres.size() == 0;
       EncoderSymbols<RangeEncoder> symbols{rc, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine, regular};
-      SilentCoder silent;
-      EncoderSymbols<SilentCoder> unwritten{silent, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine, regular};
+      DecisionRecorder recorder;
+      EncoderSymbols<DecisionRecorder> kept{recorder, current, w->decToGlobal, splits, centres, fineIds, fineTopo, globalToFine, regular};
       RefinementProgress progress;
       ok = refineVertices(current, topo, coarseVertices, pos, bits, refinementModels, symbols, &progress, &refined);
-      ok = ok && refineFaces(current, topo, refinementModels, unwritten, progress, nullptr, FineAdjacency::kTwinsAndStars,
+      ok = ok && refineFaces(current, topo, refinementModels, kept, progress, nullptr, FineAdjacency::kTwinsAndStars,
                              &refined);
       ok = ok && sameMesh(refined.triangles, w->decToGlobal, globalToFine, fineLocal, fineTopo);
       if (ok) {
@@ -304,8 +312,11 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
           pos.insert(pos.end(), &globalPositions[3 * w->decToGlobal[k]], &globalPositions[3 * w->decToGlobal[k]] + 3);
         const bool facesFirst =
             encodeLevelGeometry(geometryModels, {current, topo, refined, refined.topology, bits}, pos, midpointOnly, &geom);
-        ok = refineFaces(current, topo, refinementModels, symbols, progress, facesFirst ? nullptr : pos.data(),
-                         FineAdjacency::kTwinsAndStars, &refined);
+        if (facesFirst)
+          recorder.replay(&rc);
+        else
+          ok = refineFaces(current, topo, refinementModels, symbols, progress, pos.data(), FineAdjacency::kTwinsAndStars,
+                           &refined);
       }
       rc.finish();
     }
