@@ -30,6 +30,13 @@ struct RandomSymbols {
   int side(wavemesh::BitModel&, const uint32_t*) { return coin(); }
 };
 
+// The mesh's positions on an integer grid (times 1000, plus `offset`).
+std::vector<int32_t> gridPositions(const wavemesh::Mesh& mesh, int32_t offset) {
+  std::vector<int32_t> positions(mesh.positions.size());
+  for (size_t i = 0; i < positions.size(); ++i) positions[i] = static_cast<int32_t>(mesh.positions[i] * 1000) + offset;
+  return positions;
+}
+
 TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
   const std::vector<wavemesh::Mesh> meshes = {wavemesh_test::randomIrregular(800, 3), wavemesh_test::torusWithHole(16, 10, 3, 2),
                                               wavemesh_test::openGrid(12, 9), wavemesh_test::loopSubdividedIcosahedron(2)};
@@ -40,8 +47,7 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
     const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
     wavemesh::Topology coarse;
     ASSERT_TRUE(coarse.build(mesh.indices, vertices));
-    std::vector<int32_t> positions(3 * vertices);
-    for (size_t i = 0; i < positions.size(); ++i) positions[i] = static_cast<int32_t>(mesh.positions[i] * 1000);
+    const std::vector<int32_t> positions = gridPositions(mesh, 0);
     for (unsigned percent : {10u, 40u, 80u}) {
       for (int round = 0; round < 5; ++round) {
         wavemesh::RefinementModels models;
@@ -113,21 +119,24 @@ TEST(RefinementAdjacency, ContextsFromPositionsGiveTheSameMesh) {
     const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
     wavemesh::Topology coarse;
     ASSERT_TRUE(coarse.build(mesh.indices, vertices));
-    std::vector<int32_t> positions(3 * vertices);
-    for (size_t i = 0; i < positions.size(); ++i) positions[i] = static_cast<int32_t>(mesh.positions[i] * 1000) + 5000;
+    const std::vector<int32_t> positions = gridPositions(mesh, 5000);
     for (unsigned percent : {30u, 60u}) {
       for (int round = 0; round < 4; ++round) {
         const std::mt19937 start = rng;
         wavemesh::RefinementModels models;
-        CountingSymbols plain;
-        plain.rng = &rng, plain.percent = percent, plain.models = &models;
+        // Symbols answered from `generator`, counting the models they are given.
+        auto counting = [&](std::mt19937* generator) {
+          CountingSymbols symbols;
+          symbols.rng = generator, symbols.percent = percent, symbols.models = &models;
+          return symbols;
+        };
+        CountingSymbols plain = counting(&rng);
         wavemesh::RefinedLevel expected;
         ASSERT_TRUE(wavemesh::refine(mesh.indices, coarse, vertices, positions, 14, models, plain, &expected));
         EXPECT_EQ(plain.byLength, 0);
 
         std::mt19937 again = start;
-        CountingSymbols placed;
-        placed.rng = &again, placed.percent = percent, placed.models = &models;
+        CountingSymbols placed = counting(&again);
         wavemesh::RefinedLevel refined;
         wavemesh::RefinementProgress progress;
         ASSERT_TRUE(wavemesh::refineVertices(mesh.indices, coarse, vertices, positions, 14, models, placed, &progress, &refined));
@@ -147,8 +156,7 @@ TEST(RefinementAdjacency, ContextsFromPositionsGiveTheSameMesh) {
         EXPECT_EQ(refined.topology.twin, expected.topology.twin);
         // Without the fine adjacency (after a decode's last level) the same faces, flips included.
         std::mt19937 third = start;
-        CountingSymbols bare;
-        bare.rng = &third, bare.percent = percent, bare.models = &models;
+        CountingSymbols bare = counting(&third);
         wavemesh::RefinedLevel faces;
         wavemesh::RefinementProgress progressBare;
         ASSERT_TRUE(wavemesh::refineVertices(mesh.indices, coarse, vertices, positions, 14, models, bare, &progressBare, &faces));

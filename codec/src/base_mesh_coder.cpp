@@ -217,10 +217,14 @@ std::vector<uint8_t> encodeBaseGeometryAs(bool raw, bool predicted, const std::v
 }  // namespace
 
 std::vector<uint8_t> encodeBaseGeometry(const std::vector<int32_t>& positions, const std::vector<uint32_t>& tris, int bits) {
-  std::vector<uint8_t> best = encodeBaseGeometryAs(false, false, positions, tris, bits);
-  for (const bool raw : {false, true}) {
-    std::vector<uint8_t> other = encodeBaseGeometryAs(raw, !raw, positions, tris, bits);
-    if (other.size() < best.size()) best.swap(other);
+  // From the previous vertex, from the triangles, raw: the first of the shortest (4.2).
+  struct Coding {
+    bool raw, predicted;
+  };
+  std::vector<uint8_t> best;
+  for (const Coding c : {Coding{false, false}, Coding{false, true}, Coding{true, false}}) {
+    std::vector<uint8_t> bytes = encodeBaseGeometryAs(c.raw, c.predicted, positions, tris, bits);
+    if (best.empty() || bytes.size() < best.size()) best.swap(bytes);
   }
   return best;
 }
