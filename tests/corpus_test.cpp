@@ -253,6 +253,34 @@ INSTANTIATE_TEST_SUITE_P(Corpus, CorpusRoundTrip,
                          caseName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CorpusRoundTrip);
 
+// Effort 1 (the default) simplifies each level three ways and keeps the one estimated
+// cheapest; on meshes whose face-order simplification makes children far from the middle of
+// their edges it must pay (at 12 bits fandisk was 5.6 % and face 18 % smaller than with
+// effort 0 when it was introduced). Effort 0 stays lossless.
+TEST(Corpus, EffortOneIsSmallerWhereVerticesSitFarFromTheirEdges) {
+  REQUIRE_CORPUS_OR_SKIP();
+  for (const char* file : {"paper/fandisk.obj", "classic/face.obj"}) {
+    for (int bits : {10, 12}) {
+      SCOPED_TRACE(std::string(file) + " at " + std::to_string(bits) + " bits");
+      Mesh mesh;
+      ASSERT_TRUE(readCorpusMesh(file, &mesh));
+      std::vector<uint8_t> streams[2];
+      for (int effort : {0, 1}) {
+        wavemesh::EncodeOptions options;
+        options.position_bits = bits;
+        options.effort = effort;
+        ASSERT_TRUE(isOk(wavemesh::encode(mesh, options, &streams[effort])));
+      }
+      DecodedMesh out;
+      ASSERT_TRUE(isOk(wavemesh::decode(streams[0].data(), streams[0].size(), &out)));
+      EXPECT_TRUE(isLossless(mesh, out, bits)) << "effort 0";
+      EXPECT_LT(streams[1].size(), streams[0].size());
+      std::printf("%s at %d bits: effort 0 %zu bytes, effort 1 %zu bytes\n", file, bits, streams[0].size(),
+                  streams[1].size());
+    }
+  }
+}
+
 // edge/README.md: every file round-trips exactly, except nan-coordinate.off (a clear error
 // naming the bad value) and empty.off (a valid stream or a clear error, never a crash).
 class CorpusEdge : public ::testing::TestWithParam<CorpusCase> {};

@@ -254,6 +254,37 @@ TEST(RoundTripOptions, MidpointOnlyPredictionIsLosslessAndCostsMoreOnASmoothMesh
   EXPECT_LT(adaptive.size(), midpoint.size());
 }
 
+TEST(RoundTripOptions, EffortOutsideZeroAndOneIsRejected) {
+  const Mesh mesh = loopSubdividedIcosahedron(1);
+  for (int effort : {-1, 2, INT_MAX}) {
+    SCOPED_TRACE("effort = " + std::to_string(effort));
+    EncodeOptions options;
+    options.effort = effort;
+    std::vector<uint8_t> stream = {1, 2, 3};
+    const Status s = wavemesh::encode(mesh, options, &stream);
+    EXPECT_EQ(s.code, wavemesh::StatusCode::kInvalidArgument);
+    EXPECT_NE(s.message.find("effort"), std::string::npos) << s.message;
+  }
+}
+
+TEST(RoundTripOptions, EffortZeroIsLosslessToo) {
+  // The suites above encode at the default effort (1); effort 0 simplifies each level once,
+  // with other choices of merges, and must be as lossless.
+  for (const char* name : {"irregular_3000", "several_components", "duplicate_degenerate_mix", "torus_with_hole",
+                           "ico_subdiv3", "grid_9x7"}) {
+    SCOPED_TRACE(name);
+    const Mesh mesh = standardTestMesh(name);
+    EncodeOptions options;
+    options.position_bits = 12;
+    options.effort = 0;
+    std::vector<uint8_t> stream;
+    ASSERT_TRUE(isOk(wavemesh::encode(mesh, options, &stream)));
+    DecodedMesh out;
+    ASSERT_TRUE(isOk(decodeExact(stream.data(), stream.size(), &out)));
+    EXPECT_TRUE(isLossless(mesh, out, 12));
+  }
+}
+
 TEST(RoundTripOptions, ProgressReportsFractionsInOrder) {
   const Mesh mesh = randomIrregular(5000, 4);
   EncodeOptions options;

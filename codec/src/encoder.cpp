@@ -346,6 +346,8 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   if (options.position_bits < 8 || options.position_bits > 24)
     return Status::Error(StatusCode::kInvalidArgument,
                          "position bits must be between 8 and 24, not " + std::to_string(options.position_bits));
+  if (options.effort < 0 || options.effort > 1)
+    return Status::Error(StatusCode::kInvalidArgument, "effort must be 0 or 1, not " + std::to_string(options.effort));
   if (mesh.positions.size() % 3 != 0)
     return Status::Error(StatusCode::kInvalidArgument, "positions must hold 3 floats per vertex");
   if (mesh.indices.size() % 3 != 0)
@@ -415,7 +417,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     }
     SimplifiedLevel simplified;
     simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()),
-                  sameIds ? globalPositions.data() : localPositions.data(), &simplified);
+                  sameIds ? globalPositions.data() : localPositions.data(), options.effort, &simplified);
     const size_t removed = simplified.children.size() + simplified.centres.size();
     if (!worthALevel(removed, ids.size())) {
       current = toManifoldIds(std::move(local), ids);

@@ -28,10 +28,42 @@ struct Gate {
   int32_t child;
 };
 
+// How one simplification of a level takes its seeds and which children it accepts
+// (simplifyLevel may try several and keep the best).
+struct Strategy {
+  // The faces in the order they are tried as seeds, or null for face order (seedsByGeometry
+  // gives the order by cost). The first seed of a region fixes which of its vertices the
+  // 4:1 growth removes.
+  const std::vector<uint32_t>* seeds = nullptr;
+  // A vertex farther from the middle of its would-be parent edge than about a quarter of the
+  // edge (farOff) is not made a child: it stays for a coarser level.
+  bool keepFarVertices = false;
+};
+
+// |v|_1 of 3 coordinates.
+inline int64_t manhattan(int64_t x, int64_t y, int64_t z) {
+  return (x < 0 ? -x : x) + (y < 0 ? -y : y) + (z < 0 ? -z : z);
+}
+
+// 2 m - a - b, the (twice) offset of vertex m from the middle of a b, in L1: what the
+// midpoint prediction leaves of m's position.
+inline int64_t twiceOffset(const int32_t* pos, uint32_t m, uint32_t a, uint32_t b) {
+  int64_t d[3];
+  for (int ax = 0; ax < 3; ++ax) d[ax] = 2 * int64_t{pos[3 * m + ax]} - pos[3 * a + ax] - pos[3 * b + ax];
+  return manhattan(d[0], d[1], d[2]);
+}
+
+inline int64_t edgeLength1(const int32_t* pos, uint32_t a, uint32_t b) {
+  return manhattan(int64_t{pos[3 * a]} - pos[3 * b], int64_t{pos[3 * a + 1]} - pos[3 * b + 1],
+                   int64_t{pos[3 * a + 2]} - pos[3 * b + 2]);
+}
+
 class Simplifier {
  public:
-  Simplifier(const std::vector<uint32_t>& tri, const Topology& topo, uint32_t n, const int32_t* positions)
-      : tri_(tri), topo_(topo), n_(n), faceCount_(static_cast<uint32_t>(tri.size() / 3)), pos_(positions) {
+  Simplifier(const std::vector<uint32_t>& tri, const Topology& topo, uint32_t n, const int32_t* positions,
+             Strategy strategy)
+      : tri_(tri), topo_(topo), n_(n), faceCount_(static_cast<uint32_t>(tri.size() / 3)), pos_(positions),
+        strategy_(strategy) {
     size_t boundaryHalfEdges = 0;
     for (int32_t t : topo.twin) boundaryHalfEdges += t < 0;
     // A level keeps about 3/8 of its faces (1:4 merges keep 1/4, the rest more): room for
@@ -73,8 +105,10 @@ class Simplifier {
   void run(SimplifiedLevel* out) {
     // Seed groups with an irregular corner first (the paper's rule: in a 1:4 hierarchy the
     // irregular vertices are the old ones), then any 4:1 seed; each grown by 4:1 merges only.
+    const uint32_t* seeds = strategy_.seeds ? strategy_.seeds->data() : nullptr;
     for (int pass = 0; pass < 2; ++pass) {
-      for (uint32_t f = 0; f < faceCount_; ++f) {
+      for (uint32_t i = 0; i < faceCount_; ++i) {
+        const uint32_t f = seeds ? seeds[i] : i;
         if (cover_[f] < 0 && trySeed(f, pass == 0)) growRegular();
       }
     }
@@ -325,6 +359,14 @@ class Simplifier {
   }
 
   // --- patterns -------------------------------------------------------------------------
+  // Whether child c would sit farther from the middle of its parent edge than a quarter of
+  // the edge (L1 norms): 2 |2m - a - b| > |a - b|. Its residual would cost more at this level
+  // than the vertex saves by being removed (on fandisk at 10 bits, such children cost about
+  // 12 bits each against 6.5 for the others).
+  bool farOff(const ChildSpec& c) const {
+    return c.p1 != kCentre && 2 * twiceOffset(pos_, c.vertex, c.p1, c.p2) > edgeLength1(pos_, c.p1, c.p2);
+  }
+
   // 4:1 seed: face f is the centre; its three neighbours are the corners.
   bool trySeed(uint32_t f, bool needIrregularCorner) {
     const int32_t ha = static_cast<int32_t>(3 * f), hb = ha + 1, hc = ha + 2;
@@ -339,6 +381,7 @@ class Simplifier {
     }
     const uint32_t cv[3] = {A, B, C};
     const ChildSpec ch[3] = {{a, A, B}, {b, B, C}, {c, C, A}};
+    if (strategy_.keepFarVertices && (farOff(ch[0]) || farOff(ch[1]) || farOff(ch[2]))) return false;
     const uint32_t faces[4] = {f, face(ta), face(tb), face(tc)};
     return merge(cv, ch, 3, faces, 4);
   }
@@ -366,7 +409,7 @@ class Simplifier {
     int nc, nf;
     bool swap;
     uint64_t diagonal;
-    int64_t cost;
+    int64_t cost = 0;
   };
   struct Group {
     Candidate c[4];
@@ -377,6 +420,11 @@ class Simplifier {
              const uint32_t* second = nullptr, uint64_t diagonal = 0) {
     if (dryRun_ && g->n > 0) return;  // a dry run only asks whether one is valid
     if (!valid(cv, ch, nc, faces, nf, second, diagonal)) return;
+    // (Not in a dry run: the look-ahead asks whether a child can be finished at all; one
+    // that is then left unfinished for being far off is repaired like any other.)
+    if (strategy_.keepFarVertices && !dryRun_)
+      for (int i = 0; i < nc; ++i)
+        if (state_[ch[i].vertex] == kFree && farOff(ch[i])) return;
     Candidate& c = g->c[g->n++];
     std::copy(cv, cv + 3, c.cv);
     if (second) std::copy(second, second + 3, c.second);
@@ -733,6 +781,7 @@ class Simplifier {
   const uint32_t n_;
   const uint32_t faceCount_;
   const int32_t* pos_;  // grid positions, 3 per vertex: they only steer choices
+  const Strategy strategy_;
   // The coarse faces made, by id: the first coarseCapacity_ in the block.
   size_t coarseCount() const { return coarseCapacity_ + coarseMore_.size() - coarseRoom_; }
   Coarse& coarse(size_t id) { return id < coarseCapacity_ ? coarseBase_[id] : coarseMore_[id - coarseCapacity_]; }
@@ -776,10 +825,77 @@ class Simplifier {
 
 }  // namespace
 
+namespace {
+// What a simplification's children leave to code, in units of about a bit: the bit lengths
+// of their offsets from the middle of their edges (2 m - a - b, per axis).
+uint64_t offsetBits(const SimplifiedLevel& l, const int32_t* pos) {
+  uint64_t bits = 0;
+  for (size_t k = 0; k < l.children.size(); ++k)
+    for (int ax = 0; ax < 3; ++ax) {
+      const int64_t d = 2 * int64_t{pos[3 * l.children[k] + ax]} - pos[3 * l.parentA[k] + ax] - pos[3 * l.parentB[k] + ax];
+      uint64_t m = static_cast<uint64_t>(d < 0 ? -d : d);
+      while (m != 0) ++bits, m >>= 1;
+    }
+  return bits;
+}
+// The faces of a level in order of their cost as 4:1 seeds, cheapest first, ties in face
+// order. A seed's cost is the offsets of the three children it would make, relative to the
+// lengths of their parent edges, in 2^-20 (capped; the most for a face that cannot be a
+// seed). A seed whose children sit at the middle of their edges starts a region whose
+// children tend to as well.
+std::vector<uint32_t> seedsByGeometry(const std::vector<uint32_t>& tri, const Topology& topo, const int32_t* pos) {
+  const uint32_t faces = static_cast<uint32_t>(tri.size() / 3);
+  // (cost, face) in one key: a sort of plain integers.
+  std::vector<uint64_t> keys(faces);
+  for (uint32_t f = 0; f < faces; ++f) {
+    uint64_t cost = UINT32_MAX;
+    const int32_t h[3] = {static_cast<int32_t>(3 * f), static_cast<int32_t>(3 * f + 1), static_cast<int32_t>(3 * f + 2)};
+    const int32_t t[3] = {topo.twin[h[0]], topo.twin[h[1]], topo.twin[h[2]]};
+    if (t[0] >= 0 && t[1] >= 0 && t[2] >= 0) {
+      // As trySeed: the child tri[h[i]] splits the edge between the apices across its two edges.
+      const uint32_t B = tri[prevHalfEdge(t[0])], C = tri[prevHalfEdge(t[1])], A = tri[prevHalfEdge(t[2])];
+      const uint32_t ch[3][3] = {{tri[h[0]], A, B}, {tri[h[1]], B, C}, {tri[h[2]], C, A}};
+      int64_t offset = 0, length = 0;
+      for (const auto& c : ch) {
+        offset += twiceOffset(pos, c[0], c[1], c[2]);
+        length += edgeLength1(pos, c[1], c[2]);
+      }
+      // offset < 2^29 (three children, coordinates below 2^24 + 1 each): the shift fits.
+      cost = static_cast<uint64_t>(std::min<int64_t>((offset << 20) / (length + 1), UINT32_MAX - 1));
+    }
+    keys[f] = (cost << 32) | f;
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<uint32_t> order(faces);
+  for (uint32_t i = 0; i < faces; ++i) order[i] = static_cast<uint32_t>(keys[i]);
+  return order;
+}
+
+}  // namespace
+
 void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint32_t vertexCount,
-                   const int32_t* positions, SimplifiedLevel* out) {
-  Simplifier s(fine, topo, vertexCount, positions);
-  s.run(out);
+                   const int32_t* positions, int effort, SimplifiedLevel* out) {
+  Simplifier(fine, topo, vertexCount, positions, Strategy{}).run(out);
+  if (effort < 1) return;
+  // Two more ways, and the one of least estimated cost kept: its children's offset bits, and
+  // for each vertex it keeps twice the mean offset bits of a child of the first way (a
+  // vertex left for the next level costs it a larger offset, and symbols). Measured on the
+  // corpus (36 meshes, 12 bits, against the first way alone): 0.985; fandisk 0.944, face
+  // 0.825; spec/compression-choices.md has the variants tried.
+  const size_t firstChildren = out->children.size();
+  const uint64_t meanQ8 = firstChildren == 0 ? 0 : (offsetBits(*out, positions) << 8) / firstChildren;
+  auto cost = [&](const SimplifiedLevel& l) {
+    const uint64_t kept = vertexCount - l.children.size() - l.centres.size();
+    return (offsetBits(l, positions) << 8) + 2 * meanQ8 * kept;
+  };
+  uint64_t best = cost(*out);
+  SimplifiedLevel other;
+  const std::vector<uint32_t> seeds = seedsByGeometry(fine, topo, positions);
+  for (const Strategy strategy : {Strategy{&seeds, false}, Strategy{&seeds, true}}) {
+    Simplifier(fine, topo, vertexCount, positions, strategy).run(&other);
+    const uint64_t c = cost(other);
+    if (c < best) best = c, std::swap(*out, other);
+  }
 }
 
 }  // namespace wavemesh

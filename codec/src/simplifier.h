@@ -33,8 +33,11 @@ struct SimplifiedLevel {
 
 // `fine` must be a valid oriented manifold (topo built from it with `vertexCount` vertices).
 // `positions` (3 grid coordinates per vertex) steer the choice between equally good merges
-// towards small wavelet details; the result is valid whatever they are.
+// towards small wavelet details; the result is valid whatever they are. With `effort` 0 the
+// level is simplified once, seeds in face order; with 1 also with seeds in order of how close
+// their children are to the middle of their edges, and once more like that but leaving the
+// vertices far from the middle of their edge, and the one of least estimated cost is kept.
 void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint32_t vertexCount,
-                   const int32_t* positions, SimplifiedLevel* out);
+                   const int32_t* positions, int effort, SimplifiedLevel* out);
 
 }  // namespace wavemesh
