@@ -376,7 +376,7 @@ InputMesh readInput(const std::string& path) {
   return in;
 }
 
-MeshRow benchMesh(const InputMesh& in, int bits, int runs) {
+MeshRow benchMesh(const InputMesh& in, int bits, int runs, int effort) {
   MeshRow row;
   row.path = in.path;
   row.name = in.name;
@@ -395,6 +395,7 @@ MeshRow benchMesh(const InputMesh& in, int bits, int runs) {
   // Wavemesh.
   wavemesh::EncodeOptions options;
   options.position_bits = bits;
+  options.effort = effort;
   std::vector<uint8_t> stream;
   wavemesh::StreamInfo info;
   std::vector<double> times;
@@ -598,11 +599,12 @@ class DistanceCache {
 };
 
 // Encodes with `prediction` and measures the mesh of every level against the original.
-RdCurve rdCurve(const InputMesh& in, int bits, wavemesh::EncodeOptions::Prediction prediction,
+RdCurve rdCurve(const InputMesh& in, int bits, int effort, wavemesh::EncodeOptions::Prediction prediction,
                 DistanceCache* cache) {
   RdCurve curve;
   wavemesh::EncodeOptions options;
   options.position_bits = bits;
+  options.effort = effort;
   options.prediction = prediction;
   std::vector<uint8_t> stream;
   wavemesh::StreamInfo info;
@@ -658,7 +660,7 @@ double rmsAtBytes(const std::vector<RdPoint>& curve, double bytes) {
   return curve.back().rms;
 }
 
-RdResult rateDistortion(const InputMesh& in, int bits, const wmbench::Surface& original) {
+RdResult rateDistortion(const InputMesh& in, int bits, int effort, const wmbench::Surface& original) {
   const Clock::time_point start = Clock::now();
   RdResult r;
   r.name = in.name;
@@ -668,10 +670,10 @@ RdResult rateDistortion(const InputMesh& in, int bits, const wmbench::Surface& o
   r.diagonal = original.boundingBoxDiagonal();
   progress(format("%s: rate-distortion at %d bits, adaptive prediction", in.name.c_str(), bits));
   DistanceCache cache(original);
-  r.adaptive = rdCurve(in, bits, wavemesh::EncodeOptions::Prediction::kAdaptive, &cache);
+  r.adaptive = rdCurve(in, bits, effort, wavemesh::EncodeOptions::Prediction::kAdaptive, &cache);
   if (!r.adaptive.ok) progress(in.name + ": " + r.adaptive.error);
   progress(format("%s: rate-distortion at %d bits, midpoint-only prediction", in.name.c_str(), bits));
-  r.midpoint = rdCurve(in, bits, wavemesh::EncodeOptions::Prediction::kMidpointOnly, &cache);
+  r.midpoint = rdCurve(in, bits, effort, wavemesh::EncodeOptions::Prediction::kMidpointOnly, &cache);
   r.meshes_measured = cache.measured();
   r.meshes_reused = cache.reused();
   if (!r.midpoint.ok) progress(in.name + ": " + r.midpoint.error);
@@ -812,7 +814,7 @@ bool readRawMesh(const std::string& path, wavemesh::Mesh* mesh) {
 // Hidden mode: `wavemesh-bench --internal-scaling-child MESHFILE BITS`. A fresh process (the
 // bench re-executed), so that its peak RSS before the encode is the mesh and nothing else.
 // Encodes once, decodes once, checks, and prints one line of key=value figures to stdout.
-int runScalingChild(const std::string& mesh_file, int bits) {
+int runScalingChild(const std::string& mesh_file, int bits, int effort) {
   wavemesh::Mesh mesh;
   if (!readRawMesh(mesh_file, &mesh)) {
     std::printf("error cannot read %s\n", mesh_file.c_str());
@@ -820,6 +822,7 @@ int runScalingChild(const std::string& mesh_file, int bits) {
   }
   wavemesh::EncodeOptions options;
   options.position_bits = bits;
+  options.effort = effort;
   std::vector<uint8_t> stream;
   wavemesh::StreamInfo info;
 
@@ -861,7 +864,7 @@ std::string selfExecutable() {
 }
 
 // Runs the child mode in a new process and returns what it printed on stdout.
-bool runChild(const std::string& exe, const std::string& mesh_file, int bits, std::string* output,
+bool runChild(const std::string& exe, const std::string& mesh_file, int bits, int effort, std::string* output,
               std::string* error) {
   int fds[2];
   if (pipe(fds) != 0) {
@@ -880,8 +883,8 @@ bool runChild(const std::string& exe, const std::string& mesh_file, int bits, st
     dup2(fds[1], STDOUT_FILENO);
     close(fds[0]);
     close(fds[1]);
-    const std::string bits_arg = std::to_string(bits);
-    execl(exe.c_str(), exe.c_str(), kChildFlag, mesh_file.c_str(), bits_arg.c_str(),
+    const std::string bits_arg = std::to_string(bits), effort_arg = std::to_string(effort);
+    execl(exe.c_str(), exe.c_str(), kChildFlag, mesh_file.c_str(), bits_arg.c_str(), effort_arg.c_str(),
           static_cast<char*>(nullptr));
     std::fprintf(stderr, "wavemesh-bench: exec %s: %s\n", exe.c_str(), std::strerror(errno));
     _exit(127);
@@ -911,7 +914,7 @@ bool runChild(const std::string& exe, const std::string& mesh_file, int bits, st
   return true;
 }
 
-ScalingRow scalingCase(const std::string& name, uint32_t vertices, uint64_t seed, int bits,
+ScalingRow scalingCase(const std::string& name, uint32_t vertices, uint64_t seed, int bits, int effort,
                        const std::string& exe) {
   ScalingRow row;
   row.name = name;
@@ -945,7 +948,7 @@ ScalingRow scalingCase(const std::string& name, uint32_t vertices, uint64_t seed
   }
   progress(format("%s: encoding and decoding in a child process", name.c_str()));
   std::string output, error;
-  const bool ran = runChild(exe, mesh_file, bits, &output, &error);
+  const bool ran = runChild(exe, mesh_file, bits, effort, &output, &error);
   std::remove(mesh_file.c_str());
   if (!ran) {
     row.error = error;
@@ -1056,7 +1059,7 @@ Summary summarize(const std::vector<MeshRow>& rows) {
 
 std::string integer(uint64_t x) { return std::to_string(x); }
 
-std::string meshReport(const std::vector<MeshRow>& rows, const Summary& summary, int bits, int runs) {
+std::string meshReport(const std::vector<MeshRow>& rows, const Summary& summary, int bits, int runs, int effort) {
   const std::vector<std::string> header = {
       "mesh", "V", "levels", "base V", "WM bytes", "WM bpv", "conn bpv", "geom bpv", "cl7 bpv",
       "cl10 bpv", "WM/cl10 size", "WM enc ms", "cl10 enc ms", "enc ratio", "WM dec ms",
@@ -1086,7 +1089,8 @@ std::string meshReport(const std::vector<MeshRow>& rows, const Summary& summary,
                      fixed(r.decode_ratio, 2),
                      !r.read_ok ? "-" : r.lossless ? "ok" : "FAIL"});
   }
-  std::string out = format("Wavemesh vs Draco, %d-bit positions, median of %d runs\n\n", bits, runs);
+  std::string out =
+      format("Wavemesh vs Draco, %d-bit positions, median of %d runs, Wavemesh effort %d\n\n", bits, runs, effort);
   out += markdownTable(header, cells, right);
   out += format(
       "\nGeometric means over %zu meshes: WM/cl10 size %s, WM/cl10 encode time %s, "
@@ -1722,12 +1726,13 @@ void jsonRateDistortion(JsonWriter* j, const std::vector<RdResult>& results) {
 // "by_bits" holds every bit depth, and "size_ratios" the summary table across them.
 std::string jsonReport(const std::vector<BitsRun>& runs, const std::vector<RdResult>& rd,
                        bool with_rd, const std::vector<ScalingRow>& scaling, bool with_scaling,
-                       int runs_per_codec) {
+                       int runs_per_codec, int effort) {
   JsonWriter j;
   j.beginObject();
   j.field("tool", "wavemesh-bench");
   j.field("position_bits", runs[0].bits);
   j.field("runs", runs_per_codec);
+  j.field("effort", effort);
   jsonMeshes(&j, runs[0].rows);
   jsonSummary(&j, runs[0].summary);
   j.key("position_bits_list");
@@ -1836,6 +1841,7 @@ bool writeFile(const std::string& path, const std::string& text) {
 struct Options {
   std::vector<int> bits = {12};  // in the order given, no repeats
   int runs = 5;
+  int effort = 1;  // EncodeOptions::effort of the Wavemesh encodes
   std::string json;
   std::string markdown;
   bool generated = false;
@@ -1845,12 +1851,13 @@ struct Options {
 
 void usage(FILE* to) {
   std::fprintf(to,
-               "usage: wavemesh-bench [--bits N[,N...]] [--runs R] [--json OUT.json] [--markdown OUT.md]\n"
-               "                      [--rate-distortion DIR] [--generated-1m] FILES...\n"
+               "usage: wavemesh-bench [--bits N[,N...]] [--runs R] [--effort E] [--json OUT.json]\n"
+               "                      [--markdown OUT.md] [--rate-distortion DIR] [--generated-1m] FILES...\n"
                "  FILES         .obj .off .ply .stl meshes; a directory stands for its mesh files\n"
                "  --bits N,...  quantization bits per coordinate, 8..24, or a comma-separated list\n"
                "                of them, each benchmarked in turn (default 12)\n"
                "  --runs R      encodes and decodes per codec and mesh; medians reported (default 5)\n"
+               "  --effort E    Wavemesh encoder effort, 0 or 1 (EncodeOptions::effort, default 1)\n"
                "  --json F      also write the results as JSON to F\n"
                "  --markdown F  also write the tables to F\n"
                "  --rate-distortion DIR  also measure every level's distance to the original,\n"
@@ -1919,12 +1926,12 @@ std::vector<std::string> expandInputs(const std::vector<std::string>& inputs) {
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], kChildFlag) == 0) {
-    int bits = 0;
-    if (argc != 4 || !parseInt(argv[3], 8, 24, &bits)) {
+    int bits = 0, effort = 0;
+    if (argc != 5 || !parseInt(argv[3], 8, 24, &bits) || !parseInt(argv[4], 0, 1, &effort)) {
       std::fprintf(stderr, "wavemesh-bench: bad %s arguments\n", kChildFlag);
       return 2;
     }
-    return runScalingChild(argv[2], bits);
+    return runScalingChild(argv[2], bits, effort);
   }
 
   Options opt;
@@ -1952,6 +1959,11 @@ int main(int argc, char** argv) {
     } else if (arg == "--runs") {
       if (!parseInt(needValue("--runs"), 1, 1000000, &opt.runs)) {
         std::fprintf(stderr, "wavemesh-bench: --runs must be a positive integer\n");
+        return 2;
+      }
+    } else if (arg == "--effort") {
+      if (!parseInt(needValue("--effort"), 0, 1, &opt.effort)) {
+        std::fprintf(stderr, "wavemesh-bench: --effort must be 0 or 1\n");
         return 2;
       }
     } else if (arg == "--json") {
@@ -1997,7 +2009,7 @@ int main(int argc, char** argv) {
     progress(format("[%zu/%zu] %s", i + 1, files.size(), files[i].c_str()));
     const InputMesh input = readInput(files[i]);
     for (BitsRun& run : runs) {
-      run.rows.push_back(benchMesh(input, run.bits, opt.runs));
+      run.rows.push_back(benchMesh(input, run.bits, opt.runs, opt.effort));
       if (!run.rows.back().error.empty()) all_ok = false;
     }
     if (!with_rd || !input.ok) continue;
@@ -2013,7 +2025,7 @@ int main(int argc, char** argv) {
     plot_names.push_back(plot);
     const wmbench::Surface original(input.mesh.positions, input.mesh.indices);
     for (const BitsRun& run : runs) {
-      RdResult r = rateDistortion(input, run.bits, original);
+      RdResult r = rateDistortion(input, run.bits, opt.effort, original);
       const std::string file =
           plot + (runs.size() > 1 ? format("-%dbit", run.bits) : std::string()) + "-rd.svg";
       const std::string svg_path = (fs::path(opt.rate_distortion) / file).string();
@@ -2030,7 +2042,7 @@ int main(int argc, char** argv) {
   if (!files.empty()) {
     for (BitsRun& run : runs) {
       run.summary = summarize(run.rows);
-      report += (report.empty() ? "" : "\n") + meshReport(run.rows, run.summary, run.bits, opt.runs);
+      report += (report.empty() ? "" : "\n") + meshReport(run.rows, run.summary, run.bits, opt.runs, opt.effort);
     }
     report += "\n" + ratioSummaryReport(runs);
   }
@@ -2053,7 +2065,7 @@ int main(int argc, char** argv) {
         row.error = "cannot find the bench executable (/proc/self/exe)";
         scaling.push_back(row);
       } else {
-        scaling.push_back(scalingCase(c.first, c.second, 20030914, opt.bits[0], exe));
+        scaling.push_back(scalingCase(c.first, c.second, 20030914, opt.bits[0], opt.effort, exe));
       }
       if (!scaling.back().error.empty()) {
         progress(scaling.back().name + ": " + scaling.back().error);
@@ -2069,7 +2081,7 @@ int main(int argc, char** argv) {
   if (!opt.markdown.empty() && !writeFile(opt.markdown, report)) all_ok = false;
   if (!opt.json.empty() &&
       !writeFile(opt.json, jsonReport(runs, rd, !opt.rate_distortion.empty(), scaling,
-                                      opt.generated, opt.runs))) {
+                                      opt.generated, opt.runs, opt.effort))) {
     all_ok = false;
   }
   return all_ok ? 0 : 1;

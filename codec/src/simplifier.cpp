@@ -58,10 +58,30 @@ inline int64_t edgeLength1(const int32_t* pos, uint32_t a, uint32_t b) {
                    int64_t{pos[3 * a + 2]} - pos[3 * b + 2]);
 }
 
+// The storage of a simplification's arrays, kept for the next simplification of the same
+// level: a block the size of a large level comes from mmap and goes back to the kernel when
+// freed, so that each simplification would fault all of its pages in again (at a million
+// vertices that made the three of effort 1 take 2.2 times as long as one, against 1.9 on
+// small meshes).
+class Arena {
+ public:
+  std::byte* reserve(size_t size) {
+    if (size > size_) {
+      block_.reset(new std::byte[size]);
+      size_ = size;
+    }
+    return block_.get();
+  }
+
+ private:
+  std::unique_ptr<std::byte[]> block_;
+  size_t size_ = 0;
+};
+
 class Simplifier {
  public:
   Simplifier(const std::vector<uint32_t>& tri, const Topology& topo, uint32_t n, const int32_t* positions,
-             Strategy strategy)
+             Strategy strategy, Arena* arena)
       : tri_(tri), topo_(topo), n_(n), faceCount_(static_cast<uint32_t>(tri.size() / 3)), pos_(positions),
         strategy_(strategy) {
     size_t boundaryHalfEdges = 0;
@@ -77,8 +97,7 @@ class Simplifier {
     const size_t total = bytes<Coarse>(coarseCapacity_) + 4 * bytes<uint32_t>(n) + bytes<int32_t>(faceCount_) +
                          bytes<int32_t>(2 * size_t{n}) + bytes<uint32_t>(size_t{n} + 2) +
                          bytes<uint32_t>(neighbourCount) + bytes<uint8_t>(n);
-    block_.reset(new std::byte[total]);
-    std::byte* next = block_.get();
+    std::byte* next = arena->reserve(total);
     // Constructs `count` copies of `value` at the next free bytes.
     auto carve = [&](auto*& array, size_t count, auto value) {
       using T = std::remove_reference_t<decltype(*array)>;
@@ -802,7 +821,7 @@ class Simplifier {
     return (count * sizeof(T) + 7) / 8 * 8;
   }
 
-  std::unique_ptr<std::byte[]> block_;  // holds the arrays below (see the constructor)
+  // The arrays below live in the arena (see the constructor).
   uint8_t* state_;
   uint32_t* parentA_;
   uint32_t* parentB_;
@@ -839,10 +858,12 @@ uint64_t offsetBits(const SimplifiedLevel& l, const int32_t* pos) {
   return bits;
 }
 // The faces of a level in order of their cost as 4:1 seeds, cheapest first, ties in face
-// order. A seed's cost is the offsets of the three children it would make, relative to the
+// order, within each block of kSeedBlock faces (blocks in face order). A seed's cost is the offsets of the three children it would make, relative to the
 // lengths of their parent edges, in 2^-20 (capped; the most for a face that cannot be a
 // seed). A seed whose children sit at the middle of their edges starts a region whose
 // children tend to as well.
+constexpr size_t kSeedBlock = 1 << 14;  // faces
+
 std::vector<uint32_t> seedsByGeometry(const std::vector<uint32_t>& tri, const Topology& topo, const int32_t* pos) {
   const uint32_t faces = static_cast<uint32_t>(tri.size() / 3);
   // (cost, face) in one key: a sort of plain integers.
@@ -865,7 +886,12 @@ std::vector<uint32_t> seedsByGeometry(const std::vector<uint32_t>& tri, const To
     }
     keys[f] = (cost << 32) | f;
   }
-  std::sort(keys.begin(), keys.end());
+  // Sorted in blocks of consecutive faces, which are near each other (the finest level's
+  // faces are in Morton order, a coarser level's in the order its regions grew): globally,
+  // a large level's seeds and their growth would jump across the whole mesh, and at a
+  // million vertices the cache misses made the encoder twice as slow per vertex.
+  for (size_t begin = 0; begin < keys.size(); begin += kSeedBlock)
+    std::sort(keys.begin() + begin, keys.begin() + std::min(keys.size(), begin + kSeedBlock));
   std::vector<uint32_t> order(faces);
   for (uint32_t i = 0; i < faces; ++i) order[i] = static_cast<uint32_t>(keys[i]);
   return order;
@@ -875,25 +901,26 @@ std::vector<uint32_t> seedsByGeometry(const std::vector<uint32_t>& tri, const To
 
 void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint32_t vertexCount,
                    const int32_t* positions, int effort, SimplifiedLevel* out) {
-  Simplifier(fine, topo, vertexCount, positions, Strategy{}).run(out);
+  Arena arena;
+  Simplifier(fine, topo, vertexCount, positions, Strategy{}, &arena).run(out);
   if (effort < 1) return;
   // Two more ways, and the one of least estimated cost kept: its children's offset bits, and
   // for each vertex it keeps twice the mean offset bits of a child of the first way (a
   // vertex left for the next level costs it a larger offset, and symbols). Measured on the
   // corpus (36 meshes, 12 bits, against the first way alone): 0.985; fandisk 0.944, face
   // 0.825; spec/compression-choices.md has the variants tried.
-  const size_t firstChildren = out->children.size();
-  const uint64_t meanQ8 = firstChildren == 0 ? 0 : (offsetBits(*out, positions) << 8) / firstChildren;
-  auto cost = [&](const SimplifiedLevel& l) {
+  auto cost = [&](const SimplifiedLevel& l, uint64_t offsets, uint64_t meanQ8) {
     const uint64_t kept = vertexCount - l.children.size() - l.centres.size();
-    return (offsetBits(l, positions) << 8) + 2 * meanQ8 * kept;
+    return (offsets << 8) + 2 * meanQ8 * kept;
   };
-  uint64_t best = cost(*out);
+  const uint64_t firstOffsets = offsetBits(*out, positions);
+  const uint64_t meanQ8 = out->children.empty() ? 0 : (firstOffsets << 8) / out->children.size();
+  uint64_t best = cost(*out, firstOffsets, meanQ8);
   SimplifiedLevel other;
   const std::vector<uint32_t> seeds = seedsByGeometry(fine, topo, positions);
   for (const Strategy strategy : {Strategy{&seeds, false}, Strategy{&seeds, true}}) {
-    Simplifier(fine, topo, vertexCount, positions, strategy).run(&other);
-    const uint64_t c = cost(other);
+    Simplifier(fine, topo, vertexCount, positions, strategy, &arena).run(&other);
+    const uint64_t c = cost(other, offsetBits(other, positions), meanQ8);
     if (c < best) best = c, std::swap(*out, other);
   }
 }
