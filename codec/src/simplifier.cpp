@@ -61,8 +61,7 @@ inline int64_t edgeLength1(const int32_t* pos, uint32_t a, uint32_t b) {
 // The storage of a simplification's arrays, kept for the next simplification of the same
 // level: a block the size of a large level comes from mmap and goes back to the kernel when
 // freed, so that each simplification would fault all of its pages in again (at a million
-// vertices that made the three of effort 1 take 2.2 times as long as one, against 1.9 on
-// small meshes).
+// vertices, effort 1 took 2.2 times as long as effort 0 without the arena, 1.9 with it).
 class Arena {
  public:
   std::byte* reserve(size_t size) {
@@ -842,9 +841,6 @@ class Simplifier {
   size_t regularHead_ = 0, splitHead_ = 0, generalHead_ = 0;
 };
 
-}  // namespace
-
-namespace {
 // What a simplification's children leave to code, in units of about a bit: the bit lengths
 // of their offsets from the middle of their edges (2 m - a - b, per axis).
 uint64_t offsetBits(const SimplifiedLevel& l, const int32_t* pos) {
@@ -857,13 +853,14 @@ uint64_t offsetBits(const SimplifiedLevel& l, const int32_t* pos) {
     }
   return bits;
 }
-// The faces of a level in order of their cost as 4:1 seeds, cheapest first, ties in face
-// order, within each block of kSeedBlock faces (blocks in face order). A seed's cost is the offsets of the three children it would make, relative to the
-// lengths of their parent edges, in 2^-20 (capped; the most for a face that cannot be a
-// seed). A seed whose children sit at the middle of their edges starts a region whose
-// children tend to as well.
-constexpr size_t kSeedBlock = 1 << 14;  // faces
 
+constexpr size_t kSeedBlock = 1 << 14;  // faces, see seedsByGeometry
+
+// The faces of a level in order of their cost as 4:1 seeds, cheapest first, ties in face
+// order, within each block of kSeedBlock faces (the blocks in face order). A seed's cost is
+// the offsets of the three children it would make, relative to the lengths of their parent
+// edges, in 2^-20 (capped; the most for a face that cannot be a seed). A seed whose
+// children sit at the middle of their edges starts a region whose children tend to as well.
 std::vector<uint32_t> seedsByGeometry(const std::vector<uint32_t>& tri, const Topology& topo, const int32_t* pos) {
   const uint32_t faces = static_cast<uint32_t>(tri.size() / 3);
   // (cost, face) in one key: a sort of plain integers.
@@ -888,8 +885,8 @@ std::vector<uint32_t> seedsByGeometry(const std::vector<uint32_t>& tri, const To
   }
   // Sorted in blocks of consecutive faces, which are near each other (the finest level's
   // faces are in Morton order, a coarser level's in the order its regions grew): globally,
-  // a large level's seeds and their growth would jump across the whole mesh, and at a
-  // million vertices the cache misses made the encoder twice as slow per vertex.
+  // a large level's seeds and their growth would jump across the whole mesh (a
+  // million-vertex encode took 1.2 times as long).
   for (size_t begin = 0; begin < keys.size(); begin += kSeedBlock)
     std::sort(keys.begin() + begin, keys.begin() + std::min(keys.size(), begin + kSeedBlock));
   std::vector<uint32_t> order(faces);
@@ -908,7 +905,7 @@ void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint
   // for each vertex it keeps twice the mean offset bits of a child of the first way (a
   // vertex left for the next level costs it a larger offset, and symbols). Measured on the
   // corpus (36 meshes, 12 bits, against the first way alone): 0.985; fandisk 0.944, face
-  // 0.825; spec/compression-choices.md has the variants tried.
+  // 0.827; spec/compression-choices.md has the variants tried.
   auto cost = [&](const SimplifiedLevel& l, uint64_t offsets, uint64_t meanQ8) {
     const uint64_t kept = vertexCount - l.children.size() - l.centres.size();
     return (offsets << 8) + 2 * meanQ8 * kept;
