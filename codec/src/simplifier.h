@@ -12,6 +12,8 @@
 // is repaired locally: an unfinished child is finished with any valid merge, or else kept as
 // a vertex and the merge that made it a child is redone without it, so a failure does not
 // cascade and a level always covers every face. Time is linear in the size of the level.
+// The encoder's default effort simplifies each level three ways (seed orders, far-off
+// vertices left) and keeps the one of least estimated cost (simplifyLevel below).
 #pragma once
 
 #include <cstddef>

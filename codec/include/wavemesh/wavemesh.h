@@ -66,9 +66,9 @@ struct EncodeOptions {
   enum class Prediction { kAdaptive, kMidpointOnly };
   Prediction prediction = Prediction::kAdaptive;
   // How hard the encoder looks for levels that code small: 1 (the default) simplifies every
-  // level three ways and keeps the one estimated cheapest, 0 once (faster: about 0.7 times
-  // the encoding time of 1; streams 1.5 % larger on the corpus at 12 bits, up to 20 % on
-  // some meshes). The decoder is the same either way.
+  // level three ways and keeps the one estimated cheapest, 0 once (faster: 0.55 to 0.7 times
+  // the encoding time of 1; streams 1.5 % larger on the corpus at 12 bits, up to 23 % on
+  // some meshes, a few up to 3 % smaller). Decoding is as fast either way.
   int effort = 1;
   // Called now and then with the fraction of the work done (0..1); may be empty.
   std::function<void(double)> progress;
