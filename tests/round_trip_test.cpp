@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <random>
 #include <thread>
 
 #include "lossless_check.h"
@@ -283,6 +284,42 @@ TEST(RoundTripOptions, EffortZeroIsLosslessToo) {
     ASSERT_TRUE(isOk(decodeExact(stream.data(), stream.size(), &out)));
     EXPECT_TRUE(isLossless(mesh, out, 12));
   }
+}
+
+TEST(RoundTripOptions, EffortOneKeepsNearlyRegularLevels) {
+  // A 64 x 64 grid, one quad in 1000 with its other diagonal, and one vertex in 32 moved off
+  // the plane by up to 1.35 spacings: its levels are nearly 1:4 subdivisions, whose
+  // connectivity costs almost nothing. Leaving the moved vertices for coarser levels would
+  // break that (24 % larger before the encoder learnt not to), so effort 1 must not cost
+  // more than effort 0 here.
+  std::mt19937 rng(11);  // raw outputs: the same numbers on every platform
+  Mesh mesh;
+  const int n = 64;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      mesh.positions.insert(mesh.positions.end(), {float(i), float(j), 0.05f * float(rng() % 1000) / 1000.f});
+  auto id = [&](int i, int j) { return static_cast<uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const uint32_t a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if (rng() % 1000 == 0)
+        mesh.indices.insert(mesh.indices.end(), {a, b, d, b, c, d});
+      else
+        mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
+    }
+  for (size_t v = 0; v < mesh.vertexCount(); ++v)
+    if (rng() % 32 == 0) mesh.positions[3 * v + 2] += 1.35f * ((rng() % 2001) / 1000.f - 1.f);
+  std::vector<uint8_t> streams[2];
+  for (int effort : {0, 1}) {
+    EncodeOptions options;
+    options.position_bits = 12;
+    options.effort = effort;
+    ASSERT_TRUE(isOk(wavemesh::encode(mesh, options, &streams[effort])));
+    DecodedMesh out;
+    ASSERT_TRUE(isOk(decodeExact(streams[effort].data(), streams[effort].size(), &out)));
+    EXPECT_TRUE(isLossless(mesh, out, 12)) << "effort " << effort;
+  }
+  EXPECT_LE(streams[1].size(), streams[0].size());
 }
 
 TEST(RoundTripOptions, ProgressReportsFractionsInOrder) {

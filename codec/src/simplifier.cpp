@@ -900,7 +900,9 @@ void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint
                    const int32_t* positions, int effort, SimplifiedLevel* out) {
   Arena arena;
   Simplifier(fine, topo, vertexCount, positions, Strategy{}, &arena).run(out);
-  if (effort < 1) return;
+  // An exact 1:4 subdivision (every coarse face split into 4, no centre) costs one flag:
+  // nothing can beat it.
+  if (effort < 1 || (out->centres.empty() && fine.size() == 4 * out->coarse.size())) return;
   // Two more ways, and the one of least estimated cost kept: its children's offset bits, and
   // for each vertex it keeps twice the mean offset bits of a child of the first way (a
   // vertex left for the next level costs it a larger offset, and symbols). Measured on the
@@ -913,9 +915,16 @@ void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint
   const uint64_t firstOffsets = offsetBits(*out, positions);
   const uint64_t meanQ8 = out->children.empty() ? 0 : (firstOffsets << 8) / out->children.size();
   uint64_t best = cost(*out, firstOffsets, meanQ8);
+  // Where the first way is nearly a 1:4 subdivision (at least 3.5 fine faces per coarse
+  // face), its connectivity is nearly free, and leaving the far-off vertices would break
+  // that at a cost the estimate does not see: the third way is not tried. (A 64 x 64 grid
+  // with one diagonal in 1000 flipped and one vertex in 32 moved off the plane by up to 1.35
+  // spacings: 24 % larger than the first way alone without this rule, 0.5 % smaller with it.)
+  const bool nearlyRegular = 2 * fine.size() >= 7 * out->coarse.size();
   SimplifiedLevel other;
   const std::vector<uint32_t> seeds = seedsByGeometry(fine, topo, positions);
   for (const Strategy strategy : {Strategy{&seeds, false}, Strategy{&seeds, true}}) {
+    if (strategy.keepFarVertices && nearlyRegular) continue;
     Simplifier(fine, topo, vertexCount, positions, strategy, &arena).run(&other);
     const uint64_t c = cost(other, offsetBits(other, positions), meanQ8);
     if (c < best) best = c, std::swap(*out, other);
