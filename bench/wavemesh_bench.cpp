@@ -1455,7 +1455,7 @@ double scalingRatio(const std::vector<ScalingRow>& rows) {
   return ratio(large->encode_us_per_vertex, small->encode_us_per_vertex);
 }
 
-std::string scalingReport(const std::vector<ScalingRow>& rows, int bits) {
+std::string scalingReport(const std::vector<ScalingRow>& rows, int bits, int effort) {
   const std::vector<std::string> header = {"mesh", "V", "levels", "WM bytes", "WM bpv",
                                            "enc ms", "enc us/V", "dec ms", "enc peak B/V",
                                            "lossless"};
@@ -1471,8 +1471,9 @@ std::string scalingReport(const std::vector<ScalingRow>& rows, int bits) {
                      !r.ok ? "-" : r.lossless ? "ok" : "FAIL"});
   }
   std::string out = format(
-      "Scaling on generated closed meshes, %d-bit positions, one run each in a fresh process\n\n",
-      bits);
+      "Scaling on generated closed meshes, %d-bit positions, one run each in a fresh process, Wavemesh "
+      "effort %d\n\n",
+      bits, effort);
   out += markdownTable(header, cells, right);
   out += format("\nEncode time per vertex, 1M / 50k: %s (1.00 = linear)\n",
                 fixed(scalingRatio(rows), 2).c_str());
@@ -2072,7 +2073,7 @@ int main(int argc, char** argv) {
         all_ok = false;
       }
     }
-    const std::string table = scalingReport(scaling, opt.bits[0]);
+    const std::string table = scalingReport(scaling, opt.bits[0], opt.effort);
     std::fputs((report.empty() ? "" : "\n"), stdout);
     std::fputs(table.c_str(), stdout);
     report += (report.empty() ? "" : "\n") + table;

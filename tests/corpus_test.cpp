@@ -255,7 +255,7 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CorpusRoundTrip);
 
 // Effort 1 (the default) simplifies each level three ways and keeps the one estimated
 // cheapest; on meshes whose face-order simplification makes children far from the middle of
-// their edges it must pay (at 12 bits fandisk was 5.6 % and face 18 % smaller than with
+// their edges it must pay (at 12 bits fandisk was 5.6 % and face 17 % smaller than with
 // effort 0 when it was introduced). Effort 0 stays lossless.
 TEST(Corpus, EffortOneIsSmallerWhereVerticesSitFarFromTheirEdges) {
   REQUIRE_CORPUS_OR_SKIP();
