@@ -20,11 +20,16 @@ constexpr size_t kSearchSample = 1024;  // vertices the encoder's predictor choi
 // horse decodes 0.6 % faster; a blend charge of 3/4 bit instead was 0.5 % larger.
 constexpr uint64_t kDecodeWorkCharge = 60;
 constexpr uint64_t kBlendChargePerVertex = 128;  // in 1/256 bit, BitCost's unit
-// Quarter units: 1/8 bit per vertex. They decode 4 to 5 % slower than whole units (horse,
-// bunny-34834, on every level), enough to take horse past 1.5 times Draco's decoding time;
-// at 1/8 bit they go where they save most (fandisk 2.3 %, face at 10 bits 5 %) and horse
-// keeps whole units (spec/compression-choices.md, version 5).
-constexpr uint64_t kFractionChargePerVertex = 32;
+// Quarter units: 1/4 bit per vertex on a level of more than kUnchargedLevel new vertices.
+// They decode 4 to 5 % slower than whole units (horse, bunny-34834, on every level), enough
+// to take horse past 1.5 times Draco's decoding time; charged, they go where they save most
+// (fandisk, face at 10 bits) and horse keeps whole units (spec/compression-choices.md,
+// version 5 and "The encoder's levels"). A small level's decoding time is too little to
+// matter, and there quarter units are taken whenever they are smaller: the intermediate
+// levels are what a viewer sees first. (Until the levels of effort 1 the charge was 1/8
+// bit on every level; those levels put horse's finest level in quarter units.)
+constexpr uint64_t kFractionChargePerVertex = 64;
+constexpr size_t kUnchargedLevel = 2048;
 
 // a / b rounded down, for b > 0. Without a branch on the sign of a: the signs of the values
 // divided here are as unpredictable as the data, and a mispredicted branch cost more than
@@ -604,7 +609,8 @@ bool encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     GeometryModels quarterModels = plainStart;  // the models before the coding above
     std::vector<uint8_t> quarter;
     codeLevel(choice, kFractionBits, quarterModels, &quarter);
-    if (256 * 8 * quarter.size() + kFractionChargePerVertex * count < 256 * 8 * out->size()) {
+    const uint64_t charge = count <= kUnchargedLevel ? 0 : kFractionChargePerVertex * count;
+    if (256 * 8 * quarter.size() + charge < 256 * 8 * out->size()) {
       out->swap(quarter);
       models = quarterModels;
       fraction = kFractionBits;
