@@ -30,6 +30,18 @@ struct RandomSymbols {
   int side(wavemesh::BitModel&, const uint32_t*) { return coin(); }
 };
 
+// Both phases of a refinement, the faces' decisions with the coarse contexts and the fine
+// topology complete (as a level whose geometry uses a fine rule).
+template <class Symbols>
+bool refine(const std::vector<uint32_t>& coarse, const wavemesh::Topology& topo, uint32_t vertexCount,
+            const std::vector<int32_t>& positions, int bits, wavemesh::RefinementModels& models, Symbols& symbols,
+            wavemesh::RefinedLevel* out) {
+  wavemesh::RefinementProgress progress;
+  return wavemesh::refineVertices(coarse, topo, vertexCount, positions, bits, models, symbols, &progress, out) &&
+         wavemesh::refineFaces(coarse, topo, models, symbols, progress, nullptr, wavemesh::FineAdjacency::kTwinsAndStars,
+                               out);
+}
+
 // The mesh's positions on an integer grid (times 1000, plus `offset`).
 std::vector<int32_t> gridPositions(const wavemesh::Mesh& mesh, int32_t offset) {
   std::vector<int32_t> positions(mesh.positions.size());
@@ -53,7 +65,7 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
         wavemesh::RefinementModels models;
         RandomSymbols symbols{&rng, percent};
         wavemesh::RefinedLevel refined;
-        ASSERT_TRUE(wavemesh::refine(mesh.indices, coarse, vertices, positions, 14, models, symbols, &refined));
+        ASSERT_TRUE(refine(mesh.indices, coarse, vertices, positions, 14, models, symbols, &refined));
         const uint32_t fineVertices = vertices + static_cast<uint32_t>(refined.splitEdge.size() + refined.centreFace.size());
         wavemesh::Topology searched;
         // Random flips can make a non-manifold mesh (a flipped edge that already exists);
@@ -132,7 +144,7 @@ TEST(RefinementAdjacency, ContextsFromPositionsGiveTheSameMesh) {
         };
         CountingSymbols plain = counting(&rng);
         wavemesh::RefinedLevel expected;
-        ASSERT_TRUE(wavemesh::refine(mesh.indices, coarse, vertices, positions, 14, models, plain, &expected));
+        ASSERT_TRUE(refine(mesh.indices, coarse, vertices, positions, 14, models, plain, &expected));
         EXPECT_EQ(plain.byLength, 0);
 
         std::mt19937 again = start;

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <memory>
 
+#include "bit_length.h"
+
 namespace wavemesh {
 namespace {
 
@@ -43,17 +45,6 @@ inline int64_t floorDiv(int64_t a, int64_t b) {
 // compiler this builds with does it already).
 static_assert((-3 >> 1) == -2, "arithmetic right shift");
 inline int64_t floorShift(int64_t a, int s) { return a >> s; }
-
-// Bits needed to write v: 0 for 0, else the position of its highest set bit plus one.
-inline int bitLength(uint64_t v) {
-#if defined(__GNUC__) || defined(__clang__)
-  return v == 0 ? 0 : 64 - __builtin_clzll(v);
-#else
-  int n = 0;
-  for (; v; v >>= 1) ++n;
-  return n;
-#endif
-}
 
 // Apex of the face across edge e (a half-edge of some face), or -1 on a boundary.
 inline int64_t apexAcross(const std::vector<uint32_t>& tri, const Topology& topo, int32_t e) {
@@ -333,7 +324,6 @@ void codedResidual(const ResidualContext& c, int link, const int32_t* r, int64_t
   const int64_t d = r[c.order[0]] - linkedPrediction(c, link, out[1], out[2]);
   out[0] = c.flip ? -d : d;
 }
-
 
 void writeChoice(RangeEncoder& rc, GeometryModels& m, int cl, const LevelChoice& ch) {
   encodeTernary(rc, m.stencil[cl], ch.stencil);

@@ -545,14 +545,4 @@ bool refineFaces(const std::vector<uint32_t>& coarse, const Topology& topo, Refi
   return true;
 }
 
-// Both phases, steps 4-5 with the coarse contexts, the fine topology complete.
-template <class Symbols>
-bool refine(const std::vector<uint32_t>& coarse, const Topology& topo, uint32_t vertexCount,
-            const std::vector<int32_t>& positions, int bits, RefinementModels& models, Symbols& symbols,
-            RefinedLevel* out) {
-  RefinementProgress progress;
-  return refineVertices(coarse, topo, vertexCount, positions, bits, models, symbols, &progress, out) &&
-         refineFaces(coarse, topo, models, symbols, progress, nullptr, FineAdjacency::kTwinsAndStars, out);
-}
-
 }  // namespace wavemesh

@@ -6,6 +6,7 @@
 #include <new>
 #include <type_traits>
 
+#include "bit_length.h"
 #include "edge_map.h"
 
 namespace wavemesh {
@@ -45,11 +46,16 @@ inline int64_t manhattan(int64_t x, int64_t y, int64_t z) {
   return (x < 0 ? -x : x) + (y < 0 ? -y : y) + (z < 0 ? -z : z);
 }
 
-// 2 m - a - b, the (twice) offset of vertex m from the middle of a b, in L1: what the
+// 2 m - a - b by axis: twice the offset of vertex m from the middle of a b, what the
 // midpoint prediction leaves of m's position.
+inline void twiceOffsetVector(const int32_t* pos, uint32_t m, uint32_t a, uint32_t b, int64_t* d) {
+  for (int ax = 0; ax < 3; ++ax) d[ax] = 2 * int64_t{pos[3 * m + ax]} - pos[3 * a + ax] - pos[3 * b + ax];
+}
+
+// Its L1 norm.
 inline int64_t twiceOffset(const int32_t* pos, uint32_t m, uint32_t a, uint32_t b) {
   int64_t d[3];
-  for (int ax = 0; ax < 3; ++ax) d[ax] = 2 * int64_t{pos[3 * m + ax]} - pos[3 * a + ax] - pos[3 * b + ax];
+  twiceOffsetVector(pos, m, a, b, d);
   return manhattan(d[0], d[1], d[2]);
 }
 
@@ -453,13 +459,8 @@ class Simplifier {
     c.swap = second != nullptr;
     c.diagonal = diagonal;
     c.cost = 0;
-    for (int i = 0; i < nc; ++i) {
-      if (state_[ch[i].vertex] != kFree || ch[i].p1 == kCentre) continue;
-      for (int ax = 0; ax < 3; ++ax) {
-        const int64_t twice = 2 * int64_t{pos_[3 * ch[i].vertex + ax]} - pos_[3 * ch[i].p1 + ax] - pos_[3 * ch[i].p2 + ax];
-        c.cost += twice < 0 ? -twice : twice;
-      }
-    }
+    for (int i = 0; i < nc; ++i)
+      if (state_[ch[i].vertex] == kFree && ch[i].p1 != kCentre) c.cost += twiceOffset(pos_, ch[i].vertex, ch[i].p1, ch[i].p2);
   }
 
   bool commit(Group* g) {
@@ -845,12 +846,11 @@ class Simplifier {
 // of their offsets from the middle of their edges (2 m - a - b, per axis).
 uint64_t offsetBits(const SimplifiedLevel& l, const int32_t* pos) {
   uint64_t bits = 0;
-  for (size_t k = 0; k < l.children.size(); ++k)
-    for (int ax = 0; ax < 3; ++ax) {
-      const int64_t d = 2 * int64_t{pos[3 * l.children[k] + ax]} - pos[3 * l.parentA[k] + ax] - pos[3 * l.parentB[k] + ax];
-      uint64_t m = static_cast<uint64_t>(d < 0 ? -d : d);
-      while (m != 0) ++bits, m >>= 1;
-    }
+  for (size_t k = 0; k < l.children.size(); ++k) {
+    int64_t d[3];
+    twiceOffsetVector(pos, l.children[k], l.parentA[k], l.parentB[k], d);
+    for (int64_t x : d) bits += bitLength(static_cast<uint64_t>(x < 0 ? -x : x));
+  }
   return bits;
 }
 
