@@ -9,6 +9,9 @@ add_library(wavemesh
   src/base_mesh_coder.cpp
   src/side_data.cpp
   src/stream_header.cpp
+  src/crc32c.cpp
+  src/attribute_values.cpp
+  src/wedges.cpp
   src/encoder.cpp
   src/decoder.cpp
 )

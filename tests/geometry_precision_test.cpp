@@ -29,7 +29,7 @@ std::vector<int> precisionBits(const std::vector<uint8_t>& stream) {
     EXPECT_LE(offset + size, stream.size());
     if (offset + size > stream.size()) break;
     std::vector<wavemesh::SubStream> parts;
-    EXPECT_TRUE(wavemesh::splitChunk(stream.data() + offset, size, &parts));
+    EXPECT_TRUE(wavemesh::splitChunk(stream.data() + offset, size - wavemesh::kCheckBytes, &parts));
     offset += size;
     if (level == 0) continue;
     const wavemesh::SubStream* geometry = wavemesh::findSubStream(parts, wavemesh::kResiduals);

@@ -378,11 +378,14 @@ TEST(Header, ImpossiblePositionBitsAreRejected) {
   }
 }
 
-// The header's varints, parsed by the test itself from the documented layout.
+// The header's varints, parsed by the test itself from the documented layout
+// (spec/bitstream.md 2.1): the fixed fields, the counts, four varints per level, then the
+// attribute records and the stream id (kept as bytes) and the header's CRC-32C.
 struct ParsedHeader {
   size_t fixedBytes = 4 + 1 + 1 + 1 + 12 + 4;
   uint64_t fullVertices = 0, fullTriangles = 0;
-  std::vector<std::array<uint64_t, 3>> levels;  // chunk bytes, vertices, triangles
+  std::vector<std::array<uint64_t, 4>> levels;  // chunk bytes, vertices, triangles, output vertices
+  std::vector<uint8_t> tail;                    // attribute records and stream id
   size_t headerBytes = 0;
 };
 
@@ -404,6 +407,21 @@ void writeVarint(uint64_t v, std::vector<uint8_t>* out) {
   out->push_back(static_cast<uint8_t>(v));
 }
 
+// CRC-32C written bit by bit from its definition (reflected polynomial 0x82F63B78), apart
+// from the codec's table-driven one.
+uint32_t testCrc32c(uint32_t crc, const uint8_t* data, size_t size) {
+  crc = ~crc;
+  for (size_t i = 0; i < size; ++i) {
+    crc ^= data[i];
+    for (int k = 0; k < 8; ++k) crc = (crc & 1) ? (crc >> 1) ^ 0x82F63B78u : crc >> 1;
+  }
+  return ~crc;
+}
+
+void writeU32(uint32_t v, std::vector<uint8_t>* out) {
+  for (int i = 0; i < 4; ++i) out->push_back(static_cast<uint8_t>(v >> (8 * i)));
+}
+
 bool parseHeader(const std::vector<uint8_t>& b, ParsedHeader* h) {
   size_t pos = h->fixedBytes;
   uint64_t count = 0;
@@ -412,13 +430,22 @@ bool parseHeader(const std::vector<uint8_t>& b, ParsedHeader* h) {
     return false;
   }
   for (uint64_t i = 0; i < count; ++i) {
-    std::array<uint64_t, 3> l{};
+    std::array<uint64_t, 4> l{};
     for (uint64_t& x : l) {
       if (!readVarint(b, &pos, &x)) return false;
     }
     h->levels.push_back(l);
   }
-  h->headerBytes = pos;
+  // No attributes in the streams these tests edit: a zero count, then the stream id.
+  uint64_t attributes = 0;
+  const size_t tailStart = pos;
+  if (!readVarint(b, &pos, &attributes) || attributes != 0 || pos + 8 > b.size()) return false;
+  pos += 4;
+  h->tail.assign(b.begin() + tailStart, b.begin() + pos);
+  uint32_t check = 0;
+  for (int i = 0; i < 4; ++i) check |= uint32_t{b[pos + i]} << (8 * i);
+  if (check != testCrc32c(0, b.data(), pos)) return false;
+  h->headerBytes = pos + 4;
   return true;
 }
 
@@ -430,7 +457,16 @@ std::vector<uint8_t> writeHeader(const std::vector<uint8_t>& original, const Par
   for (const auto& l : h.levels) {
     for (uint64_t x : l) writeVarint(x, &out);
   }
+  out.insert(out.end(), h.tail.begin(), h.tail.end());
+  writeU32(testCrc32c(0, out.data(), out.size()), &out);
   return out;
+}
+
+// A level's vertex counts (of the connectivity and of the output, equal in these streams)
+// changed together.
+void addVertices(std::array<uint64_t, 4>* level, int64_t delta) {
+  (*level)[1] = static_cast<uint64_t>(static_cast<int64_t>((*level)[1]) + delta);
+  (*level)[3] = static_cast<uint64_t>(static_cast<int64_t>((*level)[3]) + delta);
 }
 
 class HeaderFields : public ::testing::Test {
@@ -443,7 +479,7 @@ class HeaderFields : public ::testing::Test {
     ASSERT_EQ(h_.fullTriangles, e_.info.triangles);
     ASSERT_EQ(h_.levels.size(), e_.info.levels.size());
     for (size_t k = 0; k < h_.levels.size(); ++k) {
-      ASSERT_EQ(h_.levels[k][1], e_.info.levels[k].vertices);
+      ASSERT_EQ(h_.levels[k][3], e_.info.levels[k].vertices);
       ASSERT_EQ(h_.levels[k][2], e_.info.levels[k].triangles);
     }
     ASSERT_GE(h_.levels.size(), 2u) << "need a stream with refinement levels";
@@ -478,13 +514,13 @@ TEST_F(HeaderFields, ImpossibleHeadersAreRejectedWithoutHugeAllocations) {
        [](ParsedHeader* h) { h->fullTriangles = uint64_t{wavemesh::kMaxTriangles} + 1; }},
       {"full vertices 2^40", [](ParsedHeader* h) { h->fullVertices = uint64_t{1} << 40; }},
       {"base level vertices beyond the limit",
-       [](ParsedHeader* h) { h->levels[0][1] = uint64_t{wavemesh::kMaxVertices} + 1; }},
+       [](ParsedHeader* h) { h->levels[0][1] = h->levels[0][3] = uint64_t{wavemesh::kMaxVertices} + 1; }},
       {"base level triangles 2^33", [](ParsedHeader* h) { h->levels[0][2] = uint64_t{1} << 33; }},
       {"base chunk of 2^62 bytes", [](ParsedHeader* h) { h->levels[0][0] = uint64_t{1} << 62; }},
       {"base chunk of 0 bytes", [](ParsedHeader* h) { h->levels[0][0] = 0; }},
       {"more levels than the limit",
        [](ParsedHeader* h) {
-         while (h->levels.size() <= wavemesh::kMaxLevels) h->levels.push_back({1, 1, 1});
+         while (h->levels.size() <= wavemesh::kMaxLevels) h->levels.push_back({5, 1, 1, 1});
        }},
   };
   for (const HeaderEdit& edit : edits) {
@@ -507,16 +543,18 @@ TEST_F(HeaderFields, CountsThatContradictTheChunksAreNotBelieved) {
   // A decoder may or may not notice these; if it accepts the stream, the mesh it returns must
   // have the counts the header claims (else readInfo would describe a different mesh).
   const std::vector<HeaderEdit> edits = {
-      {"base level with one more vertex", [](ParsedHeader* h) { h->levels[0][1] += 1; }},
+      {"base level with one more vertex", [](ParsedHeader* h) { addVertices(&h->levels[0], 1); }},
       {"base level with one more triangle", [](ParsedHeader* h) { h->levels[0][2] += 1; }},
-      {"base level with one vertex less", [](ParsedHeader* h) { h->levels[0][1] -= 1; }},
-      {"level 1 with one more vertex", [](ParsedHeader* h) { h->levels[1][1] += 1; }},
-      {"last level with one vertex less", [](ParsedHeader* h) { h->levels.back()[1] -= 1; }},
+      {"base level with one vertex less", [](ParsedHeader* h) { addVertices(&h->levels[0], -1); }},
+      {"level 1 with one more vertex", [](ParsedHeader* h) { addVertices(&h->levels[1], 1); }},
+      {"last level with one vertex less", [](ParsedHeader* h) { addVertices(&h->levels.back(), -1); }},
+      {"base level with one more output vertex", [](ParsedHeader* h) { h->levels[0][3] += 1; }},
+      {"last level with one output vertex less", [](ParsedHeader* h) { h->levels.back()[3] -= 1; }},
       {"last level with one triangle more", [](ParsedHeader* h) { h->levels.back()[2] += 1; }},
       {"full vertices one less", [](ParsedHeader* h) { h->fullVertices -= 1; }},
       {"full triangles one more", [](ParsedHeader* h) { h->fullTriangles += 1; }},
       {"level 1 with fewer vertices than the base",
-       [](ParsedHeader* h) { h->levels[1][1] = h->levels[0][1] > 0 ? h->levels[0][1] - 1 : 0; }},
+       [](ParsedHeader* h) { addVertices(&h->levels[1], static_cast<int64_t>(h->levels[0][1]) - 1 - static_cast<int64_t>(h->levels[1][1])); }},
   };
   for (const HeaderEdit& edit : edits) {
     SCOPED_TRACE(edit.what);
@@ -528,7 +566,7 @@ TEST_F(HeaderFields, CountsThatContradictTheChunksAreNotBelieved) {
       const Status s = decodeExact(bytes.data(), bytes.size(), &out, level);
       if (!s.ok()) continue;
       EXPECT_TRUE(isWellFormed(out));
-      EXPECT_EQ(out.mesh.vertexCount(), h.levels[level][1]) << "level " << level << " accepted";
+      EXPECT_EQ(out.mesh.vertexCount(), h.levels[level][3]) << "level " << level << " accepted";
       EXPECT_EQ(out.mesh.triangleCount(), h.levels[level][2]) << "level " << level << " accepted";
       if (level + 1 == static_cast<int>(h.levels.size())) {
         EXPECT_EQ(out.mesh.vertexCount(), h.fullVertices) << "full mesh accepted";
@@ -542,24 +580,38 @@ TEST_F(HeaderFields, CountsThatContradictTheChunksAreNotBelieved) {
 
 TEST_F(HeaderFields, UnknownSubStreamsAreSkipped) {
   // stream_format.h: "Unknown kinds are skipped". Append an unknown sub-stream
-  // { kind 200, varint 3, 3 bytes } to every chunk and fix the chunk sizes.
-  std::vector<uint8_t> chunks;
+  // { kind 200, varint 3, 3 bytes } to every chunk, before its check, and fix the chunk
+  // sizes, the stream id (CRC-32C of the chunks without their checks) and every check.
+  std::vector<std::vector<uint8_t>> chunks;
   ParsedHeader h = h_;
   size_t pos = 0;
   const uint8_t unknown[] = {200, 3, 'x', 'y', 'z'};
+  uint32_t streamId = 0;
   for (size_t k = 0; k < h.levels.size(); ++k) {
     // Level 0's byte count in StreamInfo includes the header; the header's chunk_bytes is
-    // the chunk alone.
+    // the chunk alone, its 4-byte check included.
     const size_t n = static_cast<size_t>(h.levels[k][0]);
     ASSERT_LE(pos + n, body_.size());
-    chunks.insert(chunks.end(), body_.begin() + pos, body_.begin() + pos + n);
-    chunks.insert(chunks.end(), unknown, unknown + sizeof unknown);
+    ASSERT_GE(n, 4u);
+    std::vector<uint8_t> c(body_.begin() + pos, body_.begin() + pos + n - 4);
+    c.insert(c.end(), unknown, unknown + sizeof unknown);
+    streamId = testCrc32c(streamId, c.data(), c.size());
+    chunks.push_back(std::move(c));
     h.levels[k][0] += sizeof unknown;
     pos += n;
   }
   ASSERT_EQ(pos, body_.size()) << "chunk sizes in the header do not add up to the body";
+  h.tail.resize(h.tail.size() - 4);
+  writeU32(streamId, &h.tail);
   std::vector<uint8_t> bytes = writeHeader(e_.bytes, h);
-  bytes.insert(bytes.end(), chunks.begin(), chunks.end());
+  for (size_t k = 0; k < chunks.size(); ++k) {
+    std::vector<uint8_t> prefix;
+    writeU32(streamId, &prefix);
+    writeU32(static_cast<uint32_t>(k), &prefix);
+    const uint32_t check = testCrc32c(testCrc32c(0, prefix.data(), 8), chunks[k].data(), chunks[k].size());
+    bytes.insert(bytes.end(), chunks[k].begin(), chunks[k].end());
+    writeU32(check, &bytes);
+  }
   DecodedMesh expected, out;
   ASSERT_TRUE(isOk(wavemesh::decode(e_.bytes.data(), e_.bytes.size(), &expected)));
   ASSERT_TRUE(isOk(decodeExact(bytes.data(), bytes.size(), &out)));

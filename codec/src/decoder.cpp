@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <string>
 
+#include "attribute_values.h"
 #include "base_mesh_coder.h"
 #include "entropy.h"
 #include "geometry_coder.h"
@@ -12,6 +13,7 @@
 #include "stream_format.h"
 #include "stream_header.h"
 #include "wavemesh/wavemesh.h"
+#include "wedges.h"
 
 namespace wavemesh {
 namespace {
@@ -52,6 +54,13 @@ struct StreamDecoder::State {
   SideData side;
   RefinementModels refinementModels;
   GeometryModels geometryModels;
+  // Attributes (wedges.h): the wedges of every vertex decoded so far; each vertex's owner
+  // (itself, or for a copy the vertex it is merged into at the last level).
+  AttributeChannels channels;
+  WedgeModels wedgeModels;
+  WedgeTable wedges;
+  std::vector<uint32_t> owner;
+  std::vector<uint32_t> finalCorners, finalWedges;  // the last level's corners: vertex, wedge
 
   int levelCount() const { return haveHeader ? static_cast<int>(header.levels.size()) : 0; }
   bool wantsMore() const {
@@ -68,6 +77,9 @@ struct StreamDecoder::State {
       if (!s.ok()) return error = s;
       haveHeader = true;
       nextChunk = headerBytes;
+      channels.build(header.attributes);
+      wedgeModels.init(channels);
+      wedges.channels = channels.channels;
     }
     while (wantsMore()) {
       const uint64_t bytes = header.levels[levelsDecoded].chunkBytes;
@@ -81,8 +93,13 @@ struct StreamDecoder::State {
   }
 
   Status decodeChunk(int k, const uint8_t* data, size_t size) {
+    if (!chunkCheckOk(header.streamId, static_cast<uint32_t>(k), data, size))
+      return corrupt(k, "the chunk's check does not match its bytes (damaged, or a chunk of another stream)");
     std::vector<SubStream> parts;
-    if (!splitChunk(data, size, &parts)) return corrupt(k, "bad sub-stream framing");
+    if (!splitChunk(data, size - kCheckBytes, &parts)) return corrupt(k, "bad sub-stream framing");
+    const SubStream* attributes = findSubStream(parts, kAttributes);
+    if (!attributes && channels.channels > 0) return corrupt(k, "missing attribute sub-stream");
+    RangeDecoder attributeCoder(attributes ? attributes->data : nullptr, attributes ? attributes->size : 0);
     const LevelEntry& entry = header.levels[k];
     const int bits = header.grid.bits;
     if (k == 0) {
@@ -102,14 +119,19 @@ struct StreamDecoder::State {
         return corrupt(0, "bad side data");
       const uint64_t outVertices = uint64_t{last.vertices} - side.mergeCopy.size() + side.extraPositions.size() / 3;
       const uint64_t outTriangles = uint64_t{last.triangles} + side.sideTriangles.size() / 3;
-      if (outVertices != header.fullVertices || outTriangles != header.fullTriangles)
+      if (outVertices > header.fullVertices || outTriangles != header.fullTriangles)
         return corrupt(0, "side data does not match the header's counts");
-      return Status::Ok();
+      owner.resize(last.vertices);
+      for (uint32_t v = 0; v < last.vertices; ++v) owner[v] = v;
+      for (size_t i = 0; i < side.mergeCopy.size(); ++i) owner[side.mergeCopy[i]] = side.mergeTarget[i];
+      std::vector<Parents> none(entry.vertices);
+      return decodeWedges(k, attributeCoder, 0, none);
     }
     const SubStream* connSub = findSubStream(parts, kRefinement);
     const SubStream* geomSub = findSubStream(parts, kResiduals);
     if (!connSub || !geomSub) return corrupt(k, "missing refinement sub-stream");
     const uint32_t coarseVertices = static_cast<uint32_t>(positions.size() / 3);
+    if (entry.vertices > owner.size()) return corrupt(k, "more vertices than the last level has");
     const Topology& topo = topology;
     RefinedLevel refined;
     RefinementProgress progress;
@@ -140,27 +162,83 @@ struct StreamDecoder::State {
     header = LevelGeometryHeader();
     if (!facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, positions.data(), adjacency, &refined))
       return corrupt(k, kBadRefinement);
+    std::vector<Parents> parents;
+    newVertexParents(triangles, refined.splitEdge, refined.centreFace, owner, &parents);
     triangles = std::move(refined.triangles);
     topology = std::move(refined.topology);
     topology.triangles = &triangles;
+    return decodeWedges(k, attributeCoder, coarseVertices, parents);
+  }
+
+  // The wedges of level k's new vertices (from `firstNew`, with their parents), and at the
+  // last level those of the extra vertices and every corner's.
+  Status decodeWedges(int k, RangeDecoder& rc, uint32_t firstNew, const std::vector<Parents>& parents) {
+    const bool last = k + 1 == levelCount();
+    const uint64_t limit = last ? header.fullVertices : header.levels[k].outputVertices;
+    for (size_t i = 0; i < parents.size(); ++i) {
+      const uint32_t v = firstNew + static_cast<uint32_t>(i);
+      if (owner[v] != v) {
+        addCopy(&wedges, v, owner[v]);
+      } else if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, v, parents[i], limit)) {
+        return corrupt(k, "bad attribute values");
+      }
+    }
+    if (!last) {
+      if (wedges.wedges() != limit) return corrupt(k, "the level's wedges do not match the header's vertex count");
+      return Status::Ok();
+    }
+    const uint32_t decoded = static_cast<uint32_t>(owner.size());
+    const uint32_t extras = static_cast<uint32_t>(side.extraPositions.size() / 3);
+    for (uint32_t e = 0; e < extras; ++e)
+      if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, decoded + e, Parents(), limit))
+        return corrupt(k, "bad attribute values of the side data's vertices");
+    if (wedges.wedges() != limit) return corrupt(k, "the wedges do not match the header's vertex count");
+    finalCorners.clear();
+    finalCorners.reserve(triangles.size() + side.sideTriangles.size());
+    for (uint32_t v : triangles) finalCorners.push_back(owner[v]);
+    std::vector<uint32_t> outputOwner;  // the side data's numbering: vertices but copies, then extras
+    for (uint32_t v = 0; v < decoded; ++v)
+      if (owner[v] == v) outputOwner.push_back(v);
+    for (uint32_t e = 0; e < extras; ++e) outputOwner.push_back(decoded + e);
+    for (uint32_t o : side.sideTriangles) finalCorners.push_back(outputOwner[o]);
+    if (!decodeCornerWedges(rc, wedgeModels, channels, wedges, finalCorners, &finalWedges))
+      return corrupt(k, "bad corner wedges");
     return Status::Ok();
   }
 
-  // The current mesh; `take` moves the state's buffers out (the state is finished with).
+  // The current mesh: one vertex per wedge, each corner at the wedge it uses. `take` moves
+  // the state's buffers out (the state is finished with).
   Status mesh(DecodedMesh* out, bool take = false) {
     if (!error.ok()) return error;  // the state may hold a half-decoded level
     if (levelsDecoded == 0) return Status::Error(StatusCode::kTruncated, "no level of the stream is complete yet");
-    std::vector<int32_t> pos = take ? std::move(positions) : positions;
-    std::vector<uint32_t> tris = take ? std::move(triangles) : triangles;
-    if (levelsDecoded == levelCount()) applySideData(side, &pos, &tris);
+    const bool complete = levelsDecoded == levelCount();
     out->level = levelsDecoded - 1;
     out->level_count = levelCount();
-    out->mesh.indices = std::move(tris);
-    out->mesh.positions.resize(pos.size());
-    out->grid_positions.resize(pos.size());
-    for (size_t i = 0; i < pos.size(); ++i) {
-      out->grid_positions[i] = static_cast<uint32_t>(pos[i]);
-      out->mesh.positions[i] = dequantize(header.grid, static_cast<int>(i % 3), static_cast<uint32_t>(pos[i]));
+    if (complete) {
+      out->mesh.indices = take ? std::move(finalWedges) : finalWedges;
+    } else {
+      std::vector<uint32_t> corners(triangles.size());
+      for (size_t i = 0; i < triangles.size(); ++i) corners[i] = owner[triangles[i]];
+      coarseCornerWedges(channels, wedges, corners, &out->mesh.indices);
+    }
+    const uint32_t count = wedges.wedges();
+    const uint32_t decoded = static_cast<uint32_t>(positions.size() / 3);
+    out->mesh.positions.resize(size_t{count} * 3);
+    out->grid_positions.resize(size_t{count} * 3);
+    for (uint32_t w = 0; w < count; ++w) {
+      const uint32_t v = wedges.owner[w];
+      const int32_t* p = v < decoded ? &positions[3 * size_t{v}] : &side.extraPositions[3 * size_t{v - decoded}];
+      for (int ax = 0; ax < 3; ++ax) {
+        out->grid_positions[3 * size_t{w} + ax] = static_cast<uint32_t>(p[ax]);
+        out->mesh.positions[3 * size_t{w} + ax] = dequantize(header.grid, ax, static_cast<uint32_t>(p[ax]));
+      }
+    }
+    out->mesh.attributes.clear();
+    for (size_t a = 0; a < channels.layouts.size(); ++a) {
+      VertexAttribute attribute = channels.layouts[a].desc;
+      dequantizeAttribute(channels.layouts[a], wedges.values.data(), count, channels.channels, channels.first[a],
+                          &attribute.data);
+      out->mesh.attributes.push_back(std::move(attribute));
     }
     return Status::Ok();
   }
@@ -206,22 +284,27 @@ Status readInfo(const uint8_t* data, size_t size, StreamInfo* info) {
   info->triangles = header.fullTriangles;
   info->bytes = offset;
   for (const LevelEntry& l : header.levels) info->bytes += l.chunkBytes;
+  for (const AttributeLayout& a : header.attributes) info->attributes.push_back(a.desc);
   BitModel regularModel;  // the regular flag is each refinement's first symbol, with its own model
   for (size_t k = 0; k < header.levels.size(); ++k) {
     const LevelEntry& l = header.levels[k];
     if (size - offset < l.chunkBytes) break;
+    const size_t chunkBytes = static_cast<size_t>(l.chunkBytes);
+    if (!chunkCheckOk(header.streamId, static_cast<uint32_t>(k), data + offset, chunkBytes))
+      return corrupt(static_cast<int>(k), "the chunk's check does not match its bytes");
     std::vector<SubStream> parts;
-    if (!splitChunk(data + offset, static_cast<size_t>(l.chunkBytes), &parts))
+    if (!splitChunk(data + offset, chunkBytes - kCheckBytes, &parts))
       return corrupt(static_cast<int>(k), "bad sub-stream framing");
     LevelInfo li;
     // The last level is the lossless mesh: its counts are after the side data.
     const bool last = k + 1 == header.levels.size();
-    li.vertices = last ? header.fullVertices : l.vertices;
+    li.vertices = last ? header.fullVertices : l.outputVertices;
     li.triangles = last ? header.fullTriangles : l.triangles;
     li.bytes = l.chunkBytes + (k == 0 ? offset : 0);
     for (const SubStream& p : parts) {
       if (p.kind == kBaseConnectivity || p.kind == kSideData || p.kind == kRefinement) li.connectivity_bits += 8 * p.size;
       if (p.kind == kBaseGeometry || p.kind == kResiduals) li.geometry_bits += 8 * p.size;
+      if (p.kind == kAttributes) li.attribute_bits += 8 * p.size;
     }
     if (const SubStream* r = k > 0 ? findSubStream(parts, kRefinement) : nullptr) {  // as the decoder does
       RangeDecoder rc(r->data, r->size);

@@ -2,11 +2,16 @@
 // (fine to coarse), then write it coarse to fine by running the decoder's refinement with
 // symbols answered from the pyramid, checking every level against the mesh it must give.
 #include <algorithm>
+#include <cstring>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "attribute_values.h"
 #include "base_mesh_coder.h"
+#include "byte_io.h"
+#include "crc32c.h"
 #include "entropy.h"
 #include "geometry_coder.h"
 #include "manifold_cut.h"
@@ -18,6 +23,7 @@
 #include "stream_format.h"
 #include "stream_header.h"
 #include "wavemesh/wavemesh.h"
+#include "wedges.h"
 
 namespace wavemesh {
 namespace {
@@ -230,10 +236,12 @@ std::vector<uint32_t> spatiallySorted(const std::vector<uint32_t>& indices, cons
 }
 
 struct WrittenLevels {
-  std::vector<std::vector<uint8_t>> chunks;  // chunks 1.. of the stream
+  std::vector<std::vector<uint8_t>> chunks;  // chunks 1.. of the stream (without their checks)
   std::vector<LevelEntry> entries;           // levels 0.. (chunk 0 bytes filled in later)
   std::vector<uint32_t> baseTriangles;       // decoder numbering
   std::vector<uint32_t> decToGlobal;
+  std::vector<std::vector<Parents>> parents;  // per chunk 1..: the new vertices' parents
+  std::vector<uint32_t> finalTriangles;      // the last level, decoder numbering
   int failedLevel = -1;                      // pyramid index whose check failed, or -1
 };
 
@@ -327,6 +335,9 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
       w->failedLevel = i;
       return;
     }
+    std::vector<Parents> parents;
+    newVertexParents(current, refined.splitEdge, refined.centreFace, {}, &parents);
+    w->parents.push_back(std::move(parents));
     std::vector<uint8_t> chunk;
     appendSubStream(kRefinement, conn, &chunk);
     appendSubStream(kResiduals, geom, &chunk);
@@ -338,6 +349,104 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     topo.triangles = &current;
     if (options.progress) options.progress(0.5 + 0.5 * (levels.size() - i) / levels.size());
   }
+  w->finalTriangles = std::move(current);
+}
+
+// The input as the connectivity sees it: vertices welded (or not), each with its wedges.
+struct WeldedInput {
+  uint32_t vertexCount = 0;
+  std::vector<uint32_t> triangles;          // welded ids
+  std::vector<uint32_t> q;                  // 3 per welded vertex, grid coordinates
+  std::vector<uint32_t> wedgeOfCorner;      // per input corner: its wedge among its vertex's
+  std::vector<std::vector<uint32_t>> reps;  // per welded vertex: an input vertex per wedge
+};
+
+// Welds used vertices with equal grid positions (when asked) and finds the distinct
+// attribute values (wedges) around each welded vertex. `channels`: C per input vertex.
+WeldedInput weldInput(const Mesh& mesh, const std::vector<uint32_t>& q, const std::vector<uint8_t>& used,
+                      const std::vector<int32_t>& channels, int C, bool weld) {
+  WeldedInput in;
+  const size_t n = mesh.vertexCount();
+  std::vector<uint32_t> welded(n, UINT32_MAX);
+  if (weld) {
+    std::unordered_map<uint64_t, std::vector<uint32_t>> byKey;  // hash -> welded ids
+    byKey.reserve(n);
+    for (size_t v = 0; v < n; ++v) {
+      if (!used[v]) continue;
+      const uint32_t* p = &q[3 * v];
+      const uint64_t key = (uint64_t{p[0]} * 0x9E3779B97F4A7C15ull) ^ (uint64_t{p[1]} * 0xC2B2AE3D27D4EB4Full) ^
+                           (uint64_t{p[2]} * 0x165667B19E3779F9ull);
+      std::vector<uint32_t>& ids = byKey[key];
+      for (uint32_t id : ids)
+        if (std::memcmp(&in.q[3 * size_t{id}], p, 12) == 0) welded[v] = id;
+      if (welded[v] == UINT32_MAX) {
+        welded[v] = in.vertexCount++;
+        ids.push_back(welded[v]);
+        in.q.insert(in.q.end(), p, p + 3);
+      }
+    }
+  } else {
+    in.vertexCount = static_cast<uint32_t>(n);
+    in.q = q;
+    for (size_t v = 0; v < n; ++v) welded[v] = static_cast<uint32_t>(v);
+  }
+  // Wedges: the distinct channel tuples of the input vertices of each welded vertex.
+  in.reps.assign(in.vertexCount, {});
+  std::vector<uint32_t> wedgeOfVertex(n, 0);
+  for (size_t v = 0; v < n; ++v) {
+    if (!used[v]) continue;
+    std::vector<uint32_t>& r = in.reps[welded[v]];
+    uint32_t k = 0;
+    while (k < r.size() && std::memcmp(&channels[size_t{r[k]} * C], &channels[v * C], sizeof(int32_t) * C) != 0) ++k;
+    if (k == r.size()) r.push_back(static_cast<uint32_t>(v));
+    wedgeOfVertex[v] = k;
+  }
+  in.triangles.resize(mesh.indices.size());
+  in.wedgeOfCorner.resize(mesh.indices.size());
+  for (size_t i = 0; i < mesh.indices.size(); ++i) {
+    in.triangles[i] = welded[mesh.indices[i]];
+    in.wedgeOfCorner[i] = wedgeOfVertex[mesh.indices[i]];
+  }
+  return in;
+}
+
+// The wedge each final corner uses, from the input triangle it is: decoded triangles are
+// input triangles up to order and rotation. `welded`: per final corner, its welded vertex.
+bool matchCornerWedges(const WeldedInput& in, const std::vector<uint32_t>& welded, std::vector<uint32_t>* local) {
+  // The rotation that puts the smallest id first (the first of equal ones).
+  auto rotation = [](const uint32_t* t) {
+    int r = 0;
+    for (int k = 1; k < 3; ++k) {
+      const uint32_t a[3] = {t[k], t[(k + 1) % 3], t[(k + 2) % 3]}, b[3] = {t[r], t[(r + 1) % 3], t[(r + 2) % 3]};
+      if (std::lexicographical_compare(a, a + 3, b, b + 3)) r = k;
+    }
+    return r;
+  };
+  auto key = [](const uint32_t* t, int r) {
+    return (uint64_t{t[r]} * 0x9E3779B97F4A7C15ull) ^ (uint64_t{t[(r + 1) % 3]} * 0xC2B2AE3D27D4EB4Full) ^
+           (uint64_t{t[(r + 2) % 3]} * 0x165667B19E3779F9ull);
+  };
+  const size_t count = in.triangles.size() / 3;
+  std::unordered_multimap<uint64_t, uint32_t> byKey;
+  byKey.reserve(count);
+  for (size_t t = 0; t < count; ++t) byKey.emplace(key(&in.triangles[3 * t], rotation(&in.triangles[3 * t])), static_cast<uint32_t>(t));
+  local->resize(welded.size());
+  for (size_t f = 0; f + 2 < welded.size(); f += 3) {
+    const uint32_t* d = &welded[f];
+    const int rd = rotation(d);
+    auto range = byKey.equal_range(key(d, rd));
+    bool found = false;
+    for (auto it = range.first; it != range.second && !found; ++it) {
+      const uint32_t* t = &in.triangles[3 * size_t{it->second}];
+      const int rt = rotation(t);
+      if (t[rt] != d[rd] || t[(rt + 1) % 3] != d[(rd + 1) % 3] || t[(rt + 2) % 3] != d[(rd + 2) % 3]) continue;
+      for (int k = 0; k < 3; ++k) (*local)[f + (rd + k) % 3] = in.wedgeOfCorner[3 * size_t{it->second} + (rt + k) % 3];
+      byKey.erase(it);
+      found = true;
+    }
+    if (!found) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -353,30 +462,55 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   if (mesh.indices.size() % 3 != 0)
     return Status::Error(StatusCode::kInvalidArgument, "the index count must be a multiple of 3");
   if (mesh.indices.empty()) return Status::Error(StatusCode::kInvalidArgument, "the mesh has no triangles");
-  const size_t vertexCount = mesh.vertexCount();
-  if (vertexCount > kMaxVertices || mesh.triangleCount() > kMaxTriangles)
+  const size_t inputVertices = mesh.vertexCount();
+  if (inputVertices > kMaxVertices || mesh.triangleCount() > kMaxTriangles)
     return Status::Error(StatusCode::kInvalidArgument, "the mesh is larger than the codec's limits");
+  if (mesh.attributes.size() > 64) return Status::Error(StatusCode::kInvalidArgument, "more than 64 attributes");
+  for (const VertexAttribute& a : mesh.attributes) {
+    Status s = checkAttribute(a, inputVertices);
+    if (!s.ok()) return s;
+  }
   // Buffers are freed as soon as they are dead: each encode call faults its peak heap back
   // in after glibc trimmed it, and on a virtual machine a fault costs microseconds.
   Grid grid;
-  std::vector<uint32_t> q;
+  WeldedInput welded;
+  AttributeChannels channels;
+  std::vector<int32_t> inputChannels;  // C per input vertex
   {
-    std::vector<uint8_t> used(vertexCount, 0);
+    std::vector<uint8_t> used(inputVertices, 0);
     for (size_t i = 0; i < mesh.indices.size(); ++i) {
-      if (mesh.indices[i] >= vertexCount)
+      if (mesh.indices[i] >= inputVertices)
         return Status::Error(StatusCode::kInvalidArgument, "triangle " + std::to_string(i / 3) + " uses vertex " +
                                                                std::to_string(mesh.indices[i]) + " but there are only " +
-                                                               std::to_string(vertexCount) + " vertices");
+                                                               std::to_string(inputVertices) + " vertices");
       used[mesh.indices[i]] = 1;
     }
+    std::vector<uint32_t> q;
     Status s = quantizePositions(mesh.positions, used, options.position_bits, &grid, &q);
     if (!s.ok()) return s;
+    std::vector<AttributeLayout> layouts(mesh.attributes.size());
+    std::vector<std::vector<int32_t>> perAttribute(mesh.attributes.size());
+    for (size_t a = 0; a < mesh.attributes.size(); ++a) {
+      s = quantizeAttribute(mesh.attributes[a], used, &layouts[a], &perAttribute[a]);
+      if (!s.ok()) return s;
+    }
+    channels.build(layouts);
+    const int C = channels.channels;
+    inputChannels.resize(inputVertices * C);
+    for (size_t a = 0; a < layouts.size(); ++a)
+      for (size_t v = 0; v < inputVertices; ++v)
+        for (int c = 0; c < layouts[a].channels; ++c)
+          inputChannels[v * C + channels.first[a] + c] = perAttribute[a][v * layouts[a].channels + c];
+    welded = weldInput(mesh, q, used, inputChannels, C, options.weld);
   }
+  const int C = channels.channels;
+  const uint32_t vertexCount = welded.vertexCount;
+  const std::vector<uint32_t>& q = welded.q;
 
   ManifoldCut cut;
   {
-    const std::vector<uint32_t> triangles = spatiallySorted(mesh.indices, q, options.position_bits);
-    cut = cutToManifold(triangles.data(), triangles.size() / 3, static_cast<uint32_t>(vertexCount));
+    const std::vector<uint32_t> triangles = spatiallySorted(welded.triangles, q, options.position_bits);
+    cut = cutToManifold(triangles.data(), triangles.size() / 3, vertexCount);
   }
   if (cut.vertexCount > kMaxVertices)  // copies made by the cut count against the limit too
     return Status::Error(StatusCode::kInvalidArgument, "the mesh is larger than the codec's limits once made manifold");
@@ -386,7 +520,6 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   SideData side;
   for (uint32_t o : cut.extraVertices)
     for (int ax = 0; ax < 3; ++ax) side.extraPositions.push_back(static_cast<int32_t>(q[3 * o + ax]));
-  std::vector<uint32_t>().swap(q);
 
   // Pyramid, fine to coarse.
   std::vector<PyramidLevel> levels;
@@ -454,21 +587,29 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
 
   // Side data, in the numbering of the full decoded level (the extra positions are in).
   const uint32_t decoded = static_cast<uint32_t>(written.decToGlobal.size());
-  std::vector<int64_t> firstCopy(vertexCount, -1);  // input vertex -> its first decoded vertex
+  std::vector<int64_t> firstCopy(vertexCount, -1);  // welded vertex -> its first decoded vertex
   std::vector<uint32_t> outputId(vertexCount, 0);
+  std::vector<uint32_t> owner(decoded), outputOwner;  // decoded vertex -> owner; side numbering -> owner
   uint32_t nextOutput = 0;
   for (uint32_t d = 0; d < decoded; ++d) {
     const uint32_t o = cut.original[written.decToGlobal[d]];
     if (firstCopy[o] < 0) {
       firstCopy[o] = d;
       outputId[o] = nextOutput++;
+      owner[d] = d;
+      outputOwner.push_back(d);
     } else {
       side.mergeCopy.push_back(d);
       side.mergeTarget.push_back(static_cast<uint32_t>(firstCopy[o]));
+      owner[d] = static_cast<uint32_t>(firstCopy[o]);
     }
   }
-  for (uint32_t o : cut.extraVertices) outputId[o] = nextOutput++;
+  for (size_t e = 0; e < cut.extraVertices.size(); ++e) {
+    outputId[cut.extraVertices[e]] = nextOutput++;
+    outputOwner.push_back(decoded + static_cast<uint32_t>(e));
+  }
   for (uint32_t o : cut.sideTriangles) side.sideTriangles.push_back(outputId[o]);
+  auto weldedOf = [&](uint32_t v) { return v < decoded ? cut.original[written.decToGlobal[v]] : cut.extraVertices[v - decoded]; };
 
   std::vector<int32_t> basePositions;
   for (uint32_t k = 0; k < written.entries[0].vertices; ++k)
@@ -478,17 +619,68 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   appendSubStream(kBaseConnectivity, encodeBaseConnectivity(written.baseTriangles), &chunk0);
   appendSubStream(kBaseGeometry, encodeBaseGeometry(basePositions, written.baseTriangles, options.position_bits), &chunk0);
   appendSubStream(kSideData, encodeSideData(side, options.position_bits), &chunk0);
+  written.chunks.insert(written.chunks.begin(), std::move(chunk0));
+
+  // Attributes, chunk by chunk: the wedges of each level's new vertices (spec 8).
+  {
+    WedgeModels models;
+    models.init(channels);
+    WedgeTable table;
+    table.channels = C;
+    std::vector<int32_t> values;
+    auto codeVertex = [&](RangeEncoder& rc, uint32_t v, const Parents& p) {
+      if (v < decoded && owner[v] != v) return addCopy(&table, v, owner[v]);
+      const std::vector<uint32_t>& reps = welded.reps[weldedOf(v)];
+      values.clear();
+      for (uint32_t r : reps) values.insert(values.end(), &inputChannels[size_t{r} * C], &inputChannels[size_t{r} * C] + C);
+      encodeVertexWedges(rc, models, channels, &table, v, p, values.data(), static_cast<uint32_t>(reps.size()));
+    };
+    const size_t levelCount = written.chunks.size();
+    uint32_t next = 0;
+    for (size_t k = 0; k < levelCount; ++k) {
+      std::vector<uint8_t> bytes;
+      RangeEncoder rc(&bytes);
+      for (size_t i = 0; next < written.entries[k].vertices; ++next, ++i)
+        codeVertex(rc, next, k == 0 ? Parents() : [&] {
+          Parents p = written.parents[k - 1][i];
+          for (int j = 0; j < p.count; ++j) p.id[j] = owner[p.id[j]];
+          return p;
+        }());
+      if (k + 1 == levelCount) {
+        for (size_t e = 0; e < cut.extraVertices.size(); ++e) codeVertex(rc, decoded + static_cast<uint32_t>(e), Parents());
+        std::vector<uint32_t> corners, weldedCorners, local, wedges;
+        corners.reserve(written.finalTriangles.size() + side.sideTriangles.size());
+        for (uint32_t v : written.finalTriangles) corners.push_back(owner[v]);
+        for (uint32_t o : side.sideTriangles) corners.push_back(outputOwner[o]);
+        for (uint32_t v : corners) weldedCorners.push_back(weldedOf(v));
+        if (!matchCornerWedges(welded, weldedCorners, &local))
+          return Status::Error(StatusCode::kInvalidArgument, "internal error: the decoded triangles are not the input's");
+        wedges.resize(corners.size());
+        for (size_t i = 0; i < corners.size(); ++i) wedges[i] = table.first[corners[i]] + local[i];
+        encodeCornerWedges(rc, models, channels, table, corners, wedges);
+      }
+      rc.finish();
+      if (C > 0) appendSubStream(kAttributes, bytes, &written.chunks[k]);
+      written.entries[k].outputVertices = table.wedges();
+    }
+  }
 
   StreamHeader header;
   header.grid = grid;
-  header.fullVertices = nextOutput;
+  header.fullVertices = written.entries.back().outputVertices;
   header.fullTriangles = static_cast<uint32_t>(mesh.triangleCount());
   header.levels = written.entries;
-  header.levels[0].chunkBytes = chunk0.size();
+  header.attributes = channels.layouts;
+  for (const auto& c : written.chunks) header.streamId = crc32c(header.streamId, c.data(), c.size());
+  for (size_t k = 0; k < written.chunks.size(); ++k) {
+    std::vector<uint8_t>& c = written.chunks[k];
+    const uint32_t check = chunkCheck(header.streamId, static_cast<uint32_t>(k), c.data(), c.size());
+    ByteWriter(&c).u32(check);
+    header.levels[k].chunkBytes = c.size();
+  }
 
   out->clear();
   writeHeader(header, out);
-  out->insert(out->end(), chunk0.begin(), chunk0.end());
   for (const auto& c : written.chunks) out->insert(out->end(), c.begin(), c.end());
   if (options.progress) options.progress(1.0);
   if (info) return readInfo(out->data(), out->size(), info);

@@ -4,9 +4,12 @@
 //   header:  magic "WMSH", u8 version, u8 position_bits, u8 flags (0),
 //            f32 origin[3], f32 step,
 //            varint full_vertices, varint full_triangles, varint level_count (base included)
-//            level_count x { varint chunk_bytes, varint vertices, varint triangles }
+//            level_count x { varint chunk_bytes, varint vertices, varint triangles,
+//                            varint output_vertices }
+//            attribute records (attribute_values.h), u32 stream_id, u32 CRC-32C of the header
 //   chunks:  level_count chunks, chunk 0 = base mesh, chunk k = refinement to level k.
-//            A chunk is a sequence of sub-streams { u8 kind, varint bytes, payload }.
+//            A chunk is a sequence of sub-streams { u8 kind, varint bytes, payload }
+//            followed by u32 CRC-32C(stream_id, k, the chunk's bytes).
 //            Unknown kinds are skipped, so attribute streams can be added to every level
 //            without touching the connectivity and geometry sub-streams.
 #pragma once
@@ -16,7 +19,7 @@
 namespace wavemesh {
 
 constexpr uint8_t kMagic[4] = {'W', 'M', 'S', 'H'};
-constexpr uint8_t kVersion = 6;
+constexpr uint8_t kVersion = 7;
 
 // Sub-stream kinds.
 enum SubStreamKind : uint8_t {
@@ -25,6 +28,8 @@ enum SubStreamKind : uint8_t {
   kSideData = 3,          // chunk 0: vertex merges, extra vertices, side triangles
   kRefinement = 4,        // chunk k: connectivity symbols of the refinement
   kResiduals = 5,         // chunk k: position residuals of the new vertices
+  kAttributes = 6,        // chunk k: wedges of the new vertices; last chunk: also the side
+                          // data's extra vertices and every corner's wedge
 };
 
 // Decoder limits: the largest mesh a stream may describe. A legitimate stream of a few

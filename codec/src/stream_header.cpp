@@ -4,11 +4,13 @@
 #include <string>
 
 #include "byte_io.h"
+#include "crc32c.h"
 #include "stream_format.h"
 
 namespace wavemesh {
 
 void writeHeader(const StreamHeader& h, std::vector<uint8_t>* out) {
+  const size_t start = out->size();
   ByteWriter w(out);
   for (uint8_t b : kMagic) w.u8(b);
   w.u8(kVersion);
@@ -23,7 +25,26 @@ void writeHeader(const StreamHeader& h, std::vector<uint8_t>* out) {
     w.varint(l.chunkBytes);
     w.varint(l.vertices);
     w.varint(l.triangles);
+    w.varint(l.outputVertices);
   }
+  writeAttributeLayouts(h.attributes, &w);
+  w.u32(h.streamId);
+  w.u32(crc32c(0, out->data() + start, out->size() - start));
+}
+
+uint32_t chunkCheck(uint32_t streamId, uint32_t level, const uint8_t* data, size_t size) {
+  uint8_t prefix[8];
+  for (int i = 0; i < 4; ++i) {
+    prefix[i] = static_cast<uint8_t>(streamId >> (8 * i));
+    prefix[4 + i] = static_cast<uint8_t>(level >> (8 * i));
+  }
+  return crc32c(crc32c(0, prefix, 8), data, size);
+}
+
+bool chunkCheckOk(uint32_t streamId, uint32_t level, const uint8_t* data, size_t size) {
+  if (size < kCheckBytes) return false;
+  ByteReader r(data + size - kCheckBytes, kCheckBytes);
+  return r.u32() == chunkCheck(streamId, level, data, size - kCheckBytes);
 }
 
 Status parseHeader(const uint8_t* data, size_t size, StreamHeader* h, size_t* headerBytes) {
@@ -66,10 +87,14 @@ Status parseHeader(const uint8_t* data, size_t size, StreamHeader* h, size_t* he
   h->fullTriangles = static_cast<uint32_t>(fullTriangles);
   h->levels.assign(levelCount, LevelEntry());
   for (uint64_t k = 0; k < levelCount; ++k) {
-    const uint64_t bytes = r.varint(), v = r.varint(), t = r.varint();
+    const uint64_t bytes = r.varint(), v = r.varint(), t = r.varint(), o = r.varint();
     if (!r.ok()) return truncated();
-    if (v > kMaxVertices || t > kMaxTriangles) return corrupt("level larger than the decoder limits");
-    if (bytes == 0 || bytes > (uint64_t{1} << 40)) return corrupt("level " + std::to_string(k) + " chunk size");
+    if (v > kMaxVertices || t > kMaxTriangles || o > kMaxVertices) return corrupt("level larger than the decoder limits");
+    if (bytes <= kCheckBytes || bytes > (uint64_t{1} << 40)) return corrupt("level " + std::to_string(k) + " chunk size");
+    // A level keeps the wedges of the coarser one (copies have none, so there may be fewer
+    // wedges than vertices).
+    if (k > 0 && o < h->levels[k - 1].outputVertices)
+      return corrupt("level " + std::to_string(k) + " has fewer output vertices than level " + std::to_string(k - 1));
     if (k > 0) {
       const LevelEntry& p = h->levels[k - 1];
       // A refinement splits edges and faces of the coarser level: at most 4 new vertices and
@@ -77,8 +102,16 @@ Status parseHeader(const uint8_t* data, size_t size, StreamHeader* h, size_t* he
       if (v <= p.vertices || t < p.triangles || v - p.vertices > 4ull * p.triangles || t > 4ull * p.triangles)
         return corrupt("level " + std::to_string(k) + " counts do not follow from level " + std::to_string(k - 1));
     }
-    h->levels[k] = {bytes, static_cast<uint32_t>(v), static_cast<uint32_t>(t)};
+    h->levels[k] = {bytes, static_cast<uint32_t>(v), static_cast<uint32_t>(t), static_cast<uint32_t>(o)};
   }
+  std::string why;
+  if (!parseAttributeLayouts(&r, &h->attributes, &why)) return r.ok() ? corrupt(why) : truncated();
+  h->streamId = r.u32();
+  const size_t checked = r.position();
+  const uint32_t check = r.u32();
+  if (!r.ok()) return truncated();
+  if (check != crc32c(0, data, checked)) return corrupt("the header's check does not match its bytes");
+  if (h->fullVertices != h->levels.back().outputVertices) return corrupt("the full mesh's vertices are not its last level's");
   *headerBytes = r.position();
   return Status::Ok();
 }

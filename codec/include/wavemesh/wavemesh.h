@@ -42,11 +42,58 @@ struct Status {
   static Status Error(StatusCode c, std::string m) { return {c, std::move(m)}; }
 };
 
-// A triangle mesh: xyz float positions and three vertex indices per triangle. Triangles keep
-// their orientation (the order of their indices up to rotation).
+// How the stream stores an attribute's values (spec/bitstream.md, "Attributes").
+enum class AttributeQuantization : uint8_t {
+  // Every value exactly: integer components as they are, float components bit for bit.
+  kExact = 0,
+  // Float components on a grid over the attribute's bounding box, Draco's rule: origin at the
+  // minimum, one step for all components = largest extent / (2^bits - 1). Texture
+  // coordinates, colours, generic attributes, morph target displacements.
+  kGrid = 1,
+  // A unit vector (3 float components; a 4th, tangent w, kept as its sign, +1 or -1) in
+  // octahedral coordinates of `bits` bits each. Normals and tangents.
+  kOctahedral = 2,
+  // Float weights on a grid of 2^bits - 1 steps, rounded so that the steps of a vertex sum
+  // to exactly 2^bits - 1 (the decoded weights sum to 1 up to float rounding). Skin weights.
+  kWeights = 3,
+};
+
+// Component types, glTF's numbers.
+enum ComponentType : uint16_t {
+  kInt8 = 5120,
+  kUint8 = 5121,
+  kInt16 = 5122,
+  kUint16 = 5123,
+  kUint32 = 5125,
+  kFloat32 = 5126,
+};
+
+// One attribute of every vertex, tightly packed: vertexCount * components values of
+// `component_type`, little-endian. The decoder gives every attribute back in its component
+// type; float attributes stored with a grid, octahedral or weight quantization come back as
+// the dequantized floats.
+struct VertexAttribute {
+  uint32_t id = 0;                      // the caller's name for it, kept in the stream
+  uint16_t component_type = kFloat32;   // ComponentType
+  uint8_t components = 3;               // 1..4
+  bool normalized = false;              // glTF's accessor.normalized, kept in the stream
+  AttributeQuantization quantization = AttributeQuantization::kExact;
+  uint8_t bits = 0;                     // kGrid: 1..24, kOctahedral: 2..16, kWeights: 2..16
+  std::vector<uint8_t> data;
+
+  size_t componentSize() const { return component_type == kFloat32 || component_type == kUint32 ? 4 : component_type >= kInt16 ? 2 : 1; }
+  size_t vertexCount() const { return components ? data.size() / (componentSize() * components) : 0; }
+};
+// What the decoder returns for each attribute (the same record).
+using DecodedAttribute = VertexAttribute;
+
+// A triangle mesh: xyz float positions, three vertex indices per triangle and any number of
+// vertex attributes. Triangles keep their orientation (the order of their indices up to
+// rotation).
 struct Mesh {
   std::vector<float> positions;   // 3 per vertex
   std::vector<uint32_t> indices;  // 3 per triangle
+  std::vector<VertexAttribute> attributes;  // each with one value per vertex
 
   size_t vertexCount() const { return positions.size() / 3; }
   size_t triangleCount() const { return indices.size() / 3; }
@@ -70,17 +117,24 @@ struct EncodeOptions {
   // the encoding time of 1; streams 1.5 % larger on the corpus at 12 bits, up to 23 % on
   // some meshes, a few up to 3 % smaller). Decoding is as fast either way.
   int effort = 1;
+  // Weld vertices whose positions fall on the same grid point before building the levels:
+  // the connectivity is that of the surface, and attribute seams (where glTF splits a vertex
+  // for its UVs or normals) are coded as which corners around a vertex share a value. The
+  // decoded mesh then has one vertex per distinct (position, attributes) pair. Off, every
+  // input vertex stays a vertex of its own.
+  bool weld = false;
   // Called now and then with the fraction of the work done (0..1); may be empty.
   std::function<void(double)> progress;
 };
 
 // Figures of one level of a stream, level 0 being the base mesh.
 struct LevelInfo {
-  uint32_t vertices = 0;           // vertices of the mesh at this level
+  uint32_t vertices = 0;           // vertices of the mesh at this level (what decode gives)
   uint32_t triangles = 0;          // triangles of the mesh at this level
   uint64_t bytes = 0;              // bytes of this level's chunk (level 0: header + base chunk)
   uint64_t connectivity_bits = 0;  // coded size of the connectivity symbols
   uint64_t geometry_bits = 0;      // coded size of the position residuals
+  uint64_t attribute_bits = 0;     // coded size of the attributes and their seams
   bool regular = false;            // an exact 1:4 subdivision, coded with one flag
 };
 
@@ -94,11 +148,14 @@ struct StreamInfo {
   uint32_t triangles = 0;       // triangles of the fully decoded mesh
   uint64_t bytes = 0;           // whole stream
   std::vector<LevelInfo> levels;
+  std::vector<VertexAttribute> attributes;  // what the stream holds (no data)
 };
 
 // A decoded mesh ready to render, plus its exact integer grid coordinates.
+// Vertex i of a level is vertex i of every finer level: a renderer can append the vertices a
+// level adds to its buffers and replace only the indices.
 struct DecodedMesh {
-  Mesh mesh;                           // dequantized positions, triangle indices
+  Mesh mesh;                           // dequantized positions, triangle indices, attributes
   std::vector<uint32_t> grid_positions;  // 3 per vertex: the integer grid coordinates
   int level = 0;                       // the level this mesh is (0 = base)
   int level_count = 0;                 // levels in the stream, base included

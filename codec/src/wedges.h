@@ -1,0 +1,103 @@
+// Attributes over the welded mesh: each vertex of the connectivity has one or more wedges
+// (one per distinct attribute value around it; more than one where a UV or normal seam
+// passes), and each corner of a triangle uses one wedge of its vertex. A decoded mesh has
+// one vertex per wedge. Shared by encoder and decoder (spec/bitstream.md 8):
+//
+//   - when a vertex appears (base mesh, a refinement level, the side data's extra vertices)
+//     its wedge count and every wedge's channel values are coded, each attribute predicted
+//     from one candidate: an earlier wedge of the same vertex, the mean of one wedge of
+//     each parent (the parents' wedge tuples ordered by how alike they are), or for a vertex
+//     without parents the previous wedge;
+//   - at a coarse level each corner takes the wedge of its vertex that is most alike the
+//     wedges of the other two corners (cornerWedges): nothing is coded, and the level is
+//     a renderable mesh without cracks (positions are per vertex, not per wedge);
+//   - at the last level each corner's wedge is coded, with that choice as the prediction.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "attribute_values.h"
+#include "entropy.h"
+
+namespace wavemesh {
+
+// Wedges of a vertex the decoder accepts (a vertex with one wedge per corner of a valence-
+// 65535 fan is already far beyond any real mesh).
+constexpr uint32_t kMaxWedgesPerVertex = 65535;
+
+struct AttributeChannels {
+  std::vector<AttributeLayout> layouts;
+  std::vector<int> first;  // per attribute: its first channel
+  std::vector<int> shift;  // per channel: channelShift of its attribute
+  int channels = 0;
+
+  void build(const std::vector<AttributeLayout>& l);
+};
+
+// The wedges of the vertices known so far, in the order the vertices appear.
+struct WedgeTable {
+  int channels = 0;
+  std::vector<uint32_t> first;   // per vertex: its first wedge (copies: their target's)
+  std::vector<uint32_t> count;   // per vertex: its wedges (copies: 0)
+  std::vector<int32_t> values;   // channels per wedge
+  std::vector<uint32_t> owner;   // per wedge: its vertex
+
+  uint32_t wedges() const { return static_cast<uint32_t>(owner.size()); }
+  const int32_t* value(uint32_t w) const { return values.data() + size_t{w} * channels; }
+};
+
+// How unlike two wedges are: the sum over channels of |difference| >> shift, each capped.
+uint64_t wedgeDistance(const AttributeChannels& ac, const int32_t* a, const int32_t* b);
+
+// The wedges the three corners of a triangle of vertices v[0..2] take at a coarse level:
+// of every combination of one wedge per corner (the first 64 in mixed-radix order, corner 0
+// most significant), the one of least summed pairwise distance, the first on ties.
+void cornerWedges(const AttributeChannels& ac, const WedgeTable& t, const uint32_t* v, uint32_t* out);
+
+struct WedgeModels {
+  static constexpr int kCandidateModels = 8;
+  UIntModel count[3];
+  std::vector<BitModel> candidate;     // per attribute x (first wedge, later wedge) x position
+  std::vector<SIntModel> residual;     // per channel x predictor kind (parents, same vertex, previous)
+  BitModel cornerPredicted[3];
+  UIntModel cornerOther;
+
+  void init(const AttributeChannels& ac);
+};
+
+// A vertex's parents: 2 (edge child), 3 (face centre) or 0 (base and extra vertices).
+struct Parents {
+  uint32_t id[3];
+  int count = 0;
+};
+
+// The parents of a level's new vertices, numbered as the refinement numbers them (refinement.h:
+// edge vertices, then face centres): the ends of the coarse half-edge each splits, or the
+// corners of the coarse face it is the centre of, each replaced by its owner (an empty
+// `owner`: every vertex its own).
+void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int32_t>& splitEdge,
+                      const std::vector<uint32_t>& centreFace, const std::vector<uint32_t>& owner,
+                      std::vector<Parents>* out);
+
+// Encoder: appends vertex `v` (its wedges' channels in `values`, `n` wedges) to the table
+// and codes it; `previous` is the wedge before it for a vertex without parents (or -1).
+void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,
+                        const Parents& p, const int32_t* values, uint32_t n);
+// Decoder: the same; false on corrupt data (a count or value out of range).
+bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,
+                        const Parents& p, uint64_t maxWedges);
+// A vertex that owns no wedges (a copy merged into `target` at the last level).
+void addCopy(WedgeTable* t, uint32_t v, uint32_t target);
+
+// The last level's corner wedges: `corners` holds the vertex of each corner (3 per triangle),
+// `wedges` the wedge each corner uses (encoder: given; decoder: filled in).
+void encodeCornerWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannels& ac, const WedgeTable& t,
+                        const std::vector<uint32_t>& corners, const std::vector<uint32_t>& wedges);
+bool decodeCornerWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannels& ac, const WedgeTable& t,
+                        const std::vector<uint32_t>& corners, std::vector<uint32_t>* wedges);
+// A coarse level's corner wedges (no symbols).
+void coarseCornerWedges(const AttributeChannels& ac, const WedgeTable& t, const std::vector<uint32_t>& corners,
+                        std::vector<uint32_t>* wedges);
+
+}  // namespace wavemesh
