@@ -266,6 +266,18 @@ std::string identicalMismatch(const DecodedMesh& a, const DecodedMesh& b) {
       return s.str();
     }
   }
+  if (a.mesh.attributes.size() != b.mesh.attributes.size()) {
+    s << a.mesh.attributes.size() << " vs " << b.mesh.attributes.size() << " attributes";
+    return s.str();
+  }
+  for (size_t k = 0; k < a.mesh.attributes.size(); ++k) {
+    const wavemesh::VertexAttribute &x = a.mesh.attributes[k], &y = b.mesh.attributes[k];
+    if (x.id != y.id || x.component_type != y.component_type || x.components != y.components ||
+        x.normalized != y.normalized || x.quantization != y.quantization || x.bits != y.bits || x.data != y.data) {
+      s << "attribute " << k << " (id " << x.id << ") differs";
+      return s.str();
+    }
+  }
   return "";
 }
 

@@ -47,7 +47,7 @@ std::string losslessMismatch(const wavemesh::Mesh& input, const wavemesh::Decode
 std::string structuralProblem(const wavemesh::DecodedMesh& decoded, int bits = 24);
 
 // Empty when both decoded meshes are identical field by field (positions compared bit
-// for bit).
+// for bit, attributes byte for byte).
 std::string identicalMismatch(const wavemesh::DecodedMesh& a, const wavemesh::DecodedMesh& b);
 
 }  // namespace wavemesh_test
