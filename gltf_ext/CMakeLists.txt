@@ -12,7 +12,6 @@ add_library(wavemesh_gltf STATIC
   src/draco_bridge.cpp
   src/encode_asset.cpp
   src/primitive_data.cpp
-  src/vertex_order.cpp
   src/workspace.cpp
 )
 target_include_directories(wavemesh_gltf PUBLIC include PRIVATE src)

@@ -171,13 +171,19 @@ TEST(GltfErrors, CorruptStream) {
   }
   {
     gltf::Asset b = a;
-    b.json["meshes"][0]["primitives"][0]["extensions"][gltf::kExtensionName]["attributes"]["NORMAL"] = 1;
-    EXPECT_EQ(code(gltf::decodeAsset(&b)), "UNSUPPORTED_FEATURE");
+    b.json["meshes"][0]["primitives"][0]["extensions"][gltf::kExtensionName]["attributes"]["NORMAL"] = 7;
+    EXPECT_EQ(code(gltf::decodeAsset(&b)), "STREAM_INVALID");  // the stream has no attribute 7
   }
+  {
+    gltf::Asset b = a;
+    b.json["meshes"][0]["primitives"][0]["extensions"][gltf::kExtensionName]["attributes"]["POSITION"] = 3;
+    EXPECT_EQ(code(gltf::decodeAsset(&b)), "PRIMITIVE_INVALID");
+  }
+  // Every byte of the stream is under a check (the header's or its chunk's CRC-32C).
   for (size_t i = 0; i < view["byteLength"].get<size_t>(); ++i) {
     gltf::Asset b = a;
     b.buffers[0][offset + i] ^= 0x21;
-    gltf::decodeAsset(&b);  // any Status, no crash
+    EXPECT_EQ(code(gltf::decodeAsset(&b)), "STREAM_INVALID") << "byte " << i;
   }
 }
 

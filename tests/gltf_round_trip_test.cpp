@@ -469,6 +469,14 @@ size_t compressedPrimitives(const gltf::Asset& a, const char* extension) {
   return n;
 }
 
+// Every attribute kept exactly (bits 0), so that round trips compare bit for bit.
+gltf::EncodeOptions exactOptions() {
+  gltf::EncodeOptions o;
+  o.position_bits = kBits;
+  o.normal_bits = o.texcoord_bits = o.color_bits = o.generic_bits = 0;
+  return o;
+}
+
 bool listed(const gltf::Asset& a, const char* key, const char* name) {
   if (!a.json.contains(key)) return false;
   for (const Json& e : a.json[key])
@@ -483,8 +491,7 @@ void checkRoundTrip(const std::string& path, bool fallback) {
   const gltf::Asset input = readOrDie(path);
   const gltf::Asset reference = decoded(input);
   gltf::Asset encoded = input;
-  gltf::EncodeOptions options;
-  options.position_bits = kBits;
+  gltf::EncodeOptions options = exactOptions();
   options.fallback = fallback;
   gltf::Report report;
   gltf::Status s = gltf::encodeAsset(&encoded, options, &report);
@@ -570,9 +577,12 @@ TEST(GltfCorpus, EncodingIsDeterministicAndIdempotent) {
     ASSERT_TRUE(gltf::serializeGlb(a, &ga).ok());
     ASSERT_TRUE(gltf::serializeGlb(b, &gb).ok());
     EXPECT_TRUE(ga == gb);
-    gltf::Asset again = a;
-    ASSERT_TRUE(gltf::encodeAsset(&again, {}).ok());
-    EXPECT_EQ(roundTripMismatch(decoded(a), decoded(again), Positions::kHalfStep), "");
+    // Exact attributes: re-encoding a decoded asset gives it back.
+    gltf::Asset exact = readOrDie(path);
+    ASSERT_TRUE(gltf::encodeAsset(&exact, exactOptions()).ok());
+    gltf::Asset again = exact;
+    ASSERT_TRUE(gltf::encodeAsset(&again, exactOptions()).ok());
+    EXPECT_EQ(roundTripMismatch(decoded(exact), decoded(again), Positions::kHalfStep), "");
   }
 }
 
@@ -635,7 +645,7 @@ TEST(GltfCorpus, DracoCodec) {
     SCOPED_TRACE(path);
     const gltf::Asset input = readOrDie(path);
     gltf::Asset encoded = input;
-    gltf::EncodeOptions o;
+    gltf::EncodeOptions o = exactOptions();
     o.codec = gltf::Codec::kDraco;
     gltf::Report report;
     ASSERT_TRUE(gltf::encodeAsset(&encoded, o, &report).ok());

@@ -1,9 +1,9 @@
 // gltf-transcode: converts triangle meshes and glTF assets to and from Wavemesh streams.
 //
-//   gltf-transcode encode IN OUT [--position-bits N] [--codec wavemesh|draco] [--fallback]
+//   gltf-transcode encode IN OUT [--position-bits N] [attribute bits] [--codec wavemesh|draco] [--fallback]
 //   gltf-transcode decode IN OUT [--level K]
 //   gltf-transcode info IN [--json]
-//   gltf-transcode compare IN [--position-bits N] [--json]
+//   gltf-transcode compare IN [--position-bits N] [attribute bits] [--json]
 //
 // Raw meshes (.obj .off .ply .stl) go to and from bare Wavemesh streams (.wmz); glTF assets
 // (.gltf .glb) go through EXT_wavemesh_compression (gltf_ext/), and a raw mesh can also be
@@ -42,11 +42,18 @@ constexpr const char* kProgram = "gltf-transcode";
 
 constexpr const char* kUsage =
     "usage:\n"
-    "  gltf-transcode encode IN OUT [--position-bits N] [--codec wavemesh|draco] [--fallback]\n"
+    "  gltf-transcode encode IN OUT [--position-bits N] [attribute bits] [--codec wavemesh|draco] [--fallback]\n"
     "      Compress a mesh (.obj .off .ply .stl) into a Wavemesh stream (OUT.wmz), or a glTF\n"
     "      asset or a mesh into a glTF asset (OUT.gltf or OUT.glb) whose triangle primitives\n"
-    "      use EXT_wavemesh_compression (or KHR_draco_mesh_compression with --codec draco).\n"
+    "      use EXT_wavemesh_compression (or KHR_draco_mesh_compression with --codec draco),\n"
+    "      every vertex attribute and morph target in the stream.\n"
     "      --position-bits N  bits per coordinate of each primitive's grid, 8..24 (default 14)\n"
+    "      attribute bits (glTF output; 0 keeps that kind exactly, bit for bit):\n"
+    "      --normal-bits N    NORMAL, TANGENT: octahedral, 0 or 2..16 (default 10)\n"
+    "      --texcoord-bits N  TEXCOORD_n, 0..24 (default 12)\n"
+    "      --color-bits N     COLOR_n, 0..24 (default 8)\n"
+    "      --generic-bits N   WEIGHTS_n, custom attributes, morph target positions, 0..24 (default 12)\n"
+    "      --exact-attributes every attribute bit for bit (all four above 0)\n"
     "      --codec C          glTF output: wavemesh (default) or draco\n"
     "      --fallback         glTF output: keep uncompressed POSITION and indices in a separate\n"
     "                         buffer, so that viewers without the extension can load the asset\n"
@@ -57,9 +64,10 @@ constexpr const char* kUsage =
     "  gltf-transcode info IN [--json]\n"
     "      Show the levels of a stream (.wmz), or the primitives of a glTF asset.\n"
     "      --json             print one JSON object instead of a table\n"
-    "  gltf-transcode compare IN [--position-bits N] [--json]\n"
-    "      Sizes and decode times of the triangle primitives of IN (glTF or mesh) as Wavemesh,\n"
-    "      Draco cl7, Draco cl10 and uncompressed (positions and connectivity).\n"
+    "  gltf-transcode compare IN [--position-bits N] [attribute bits] [--json]\n"
+    "      Mesh bytes (every buffer view a primitive references) and decode times of IN (glTF\n"
+    "      or mesh), per triangle primitive and for the whole asset, uncompressed, as Wavemesh\n"
+    "      and as Draco cl7 and cl10, every attribute at the same quantization.\n"
     "  gltf-transcode --help\n"
     "\n"
     "Exit status: 0 success, 1 failure, 2 usage error.\n";
@@ -91,6 +99,8 @@ struct Command {
   wavemesh::gltf::Codec codec = wavemesh::gltf::Codec::kWavemesh;  // encode to glTF
   bool codec_given = false;
   bool fallback = false;   // encode to glTF
+  // encode to glTF, compare: attribute quantization (wavemesh::gltf::EncodeOptions)
+  int normal_bits = 10, texcoord_bits = 12, color_bits = 8, generic_bits = 12;
 };
 
 // What each verb accepts.
@@ -108,10 +118,14 @@ struct VerbSpec {
 
 const std::vector<VerbSpec>& verbSpecs() {
   static const std::vector<VerbSpec> specs = {
-      {"encode", Verb::kEncode, 2, {{"--position-bits", true}, {"--codec", true}, {"--fallback", false}}},
+      {"encode", Verb::kEncode, 2, {{"--position-bits", true}, {"--codec", true}, {"--fallback", false}, {"--normal-bits", true},
+                                    {"--texcoord-bits", true}, {"--color-bits", true}, {"--generic-bits", true},
+                                    {"--exact-attributes", false}}},
       {"decode", Verb::kDecode, 2, {{"--level", true}}},
       {"info", Verb::kInfo, 1, {{"--json", false}}},
-      {"compare", Verb::kCompare, 1, {{"--position-bits", true}, {"--json", false}}},
+      {"compare", Verb::kCompare, 1, {{"--position-bits", true}, {"--json", false}, {"--normal-bits", true},
+                                      {"--texcoord-bits", true}, {"--color-bits", true}, {"--generic-bits", true},
+                                      {"--exact-attributes", false}}},
   };
   return specs;
 }
@@ -203,6 +217,12 @@ Command parseCommandLine(int argc, char** argv) {
     if (name == "--level") cmd.level = parseInteger(name, value, 0, INT32_MAX);
     if (name == "--json") cmd.json = true;
     if (name == "--fallback") cmd.fallback = true;
+    if (name == "--normal-bits") cmd.normal_bits = parseInteger(name, value, 0, 16);
+    if (name == "--normal-bits" && cmd.normal_bits == 1) throw UsageError{"--normal-bits: 0 (exact) or 2..16"};
+    if (name == "--texcoord-bits") cmd.texcoord_bits = parseInteger(name, value, 0, 24);
+    if (name == "--color-bits") cmd.color_bits = parseInteger(name, value, 0, 24);
+    if (name == "--generic-bits") cmd.generic_bits = parseInteger(name, value, 0, 24);
+    if (name == "--exact-attributes") cmd.normal_bits = cmd.texcoord_bits = cmd.color_bits = cmd.generic_bits = 0;
     if (name == "--codec") {
       cmd.codec_given = true;
       if (value == "wavemesh") {
@@ -358,6 +378,13 @@ std::string pointerText(int mesh, int primitive) {
   return "/meshes/" + std::to_string(mesh) + "/primitives/" + std::to_string(primitive);
 }
 
+void setAttributeBits(const Command& cmd, gltf::EncodeOptions* options) {
+  options->normal_bits = cmd.normal_bits;
+  options->texcoord_bits = cmd.texcoord_bits;
+  options->color_bits = cmd.color_bits;
+  options->generic_bits = cmd.generic_bits;
+}
+
 int runEncodeGltf(const Command& cmd) {
   gltf::Asset asset = loadAsset(cmd.input);
   const uint64_t inputBytes = fileBytes(isGltfPath(cmd.input) ? assetFiles(cmd.input, asset) : std::vector<std::string>{cmd.input});
@@ -365,6 +392,7 @@ int runEncodeGltf(const Command& cmd) {
   options.codec = cmd.codec;
   options.position_bits = cmd.position_bits;
   options.fallback = cmd.fallback;
+  setAttributeBits(cmd, &options);
   gltf::Report report;
   gltf::Status status = gltf::encodeAsset(&asset, options, &report);
   if (!status.ok()) throw Failure{"cannot encode " + cmd.input + ": " + status.error.text()};
@@ -583,31 +611,25 @@ int runInfo(const Command& cmd) {
 
 int runCompare(const Command& cmd) {
   gltf::Asset asset = loadAsset(cmd.input);
-  std::vector<gltf::PrimitiveComparison> rows;
-  gltf::Status status = gltf::compareCodecs(asset, cmd.position_bits, &rows);
+  gltf::EncodeOptions options;
+  options.position_bits = cmd.position_bits;
+  setAttributeBits(cmd, &options);
+  gltf::AssetComparison comparison;
+  gltf::Status status = gltf::compareCodecs(asset, options, &comparison);
   if (!status.ok()) throw Failure{"cannot compare " + cmd.input + ": " + status.error.text()};
-  gltf::PrimitiveComparison total;
-  total.mesh = -1;
-  for (const gltf::PrimitiveComparison& r : rows) {
-    total.vertices += r.vertices;
-    total.triangles += r.triangles;
-    total.uncompressed_bytes += r.uncompressed_bytes;
-    gltf::CodecFigures* t[] = {&total.wavemesh, &total.draco7, &total.draco10};
-    const gltf::CodecFigures* f[] = {&r.wavemesh, &r.draco7, &r.draco10};
-    for (int k = 0; k < 3; ++k) {
-      t[k]->bytes += f[k]->bytes;
-      t[k]->decode_ms += f[k]->decode_ms;
-    }
-  }
-  total.wavemesh.ok = total.draco7.ok = total.draco10.ok = true;
-  for (const gltf::PrimitiveComparison& r : rows) {
-    total.wavemesh.ok = total.wavemesh.ok && r.wavemesh.ok;
-    total.draco7.ok = total.draco7.ok && r.draco7.ok;
-    total.draco10.ok = total.draco10.ok && r.draco10.ok;
-  }
+  const std::vector<gltf::PrimitiveComparison>& rows = comparison.primitives;
+  const gltf::PrimitiveComparison& total = comparison.total;
+  auto ratio = [](const gltf::CodecFigures& a, const gltf::CodecFigures& b, bool time) {
+    const double x = time ? a.decode_ms : static_cast<double>(a.bytes), y = time ? b.decode_ms : static_cast<double>(b.bytes);
+    return a.ok && b.ok && y > 0 ? x / y : 0.0;
+  };
   if (cmd.json) {
     auto figures = [](const gltf::CodecFigures& f, uint32_t vertices) {
-      gltf::Json j = {{"ok", f.ok}, {"bytes", f.bytes}, {"bpv", bitsPerVertex(f.bytes, vertices)}, {"decode_ms", f.decode_ms}};
+      gltf::Json j = {{"ok", f.ok},
+                      {"compressed", f.compressed},
+                      {"bytes", f.bytes},
+                      {"bpv", bitsPerVertex(f.bytes, vertices)},
+                      {"decode_ms", f.decode_ms}};
       if (!f.error.empty()) j["error"] = f.error;
       return j;
     };
@@ -621,33 +643,42 @@ int runCompare(const Command& cmd) {
       j["wavemesh"] = figures(r.wavemesh, r.vertices);
       j["draco_cl7"] = figures(r.draco7, r.vertices);
       j["draco_cl10"] = figures(r.draco10, r.vertices);
+      j["bytes_vs_draco_cl10"] = ratio(r.wavemesh, r.draco10, false);
+      j["decode_vs_draco_cl10"] = ratio(r.wavemesh, r.draco10, true);
       return j;
     };
-    gltf::Json out = {{"file", cmd.input}, {"position_bits", cmd.position_bits}};
+    gltf::Json out = {{"file", cmd.input},
+                      {"position_bits", cmd.position_bits},
+                      {"normal_bits", cmd.normal_bits},
+                      {"texcoord_bits", cmd.texcoord_bits},
+                      {"color_bits", cmd.color_bits},
+                      {"generic_bits", cmd.generic_bits}};
     out["primitives"] = gltf::Json::array();
     for (const gltf::PrimitiveComparison& r : rows) out["primitives"].push_back(row(r));
     out["total"] = row(total);
     std::printf("%s\n", out.dump().c_str());
     return 0;
   }
-  std::printf("%s: %d-bit positions; positions + connectivity of each distinct triangle primitive; bpv = bits per vertex,\n"
-              "decode = median time of a full decode in ms\n",
-              cmd.input.c_str(), cmd.position_bits);
-  std::printf("%-26s %8s %9s %12s | %9s %7s %7s | %9s %7s %7s | %9s %7s %7s\n", "primitive", "vertices", "triangles",
-              "uncompressed", "wavemesh", "bpv", "decode", "draco cl7", "bpv", "decode", "draco cl10", "bpv", "decode");
-  auto print = [](const std::string& name, const gltf::PrimitiveComparison& r) {
+  std::printf("%s: mesh bytes (every buffer view a primitive references) at %d-bit positions, normals %d, texcoords %d,\n"
+              "colours %d, generic %d bits (0: exact); decode = median time of a full decode of the stream in ms\n",
+              cmd.input.c_str(), cmd.position_bits, cmd.normal_bits, cmd.texcoord_bits, cmd.color_bits, cmd.generic_bits);
+  std::printf("%-26s %8s %9s %12s | %9s %7s | %9s %7s | %10s %7s | %6s %6s\n", "primitive", "vertices", "triangles",
+              "uncompressed", "wavemesh", "decode", "draco cl7", "decode", "draco cl10", "decode", "bytes", "decode");
+  auto print = [&](const std::string& name, const gltf::PrimitiveComparison& r) {
     std::printf("%-26s %8" PRIu32 " %9" PRIu32 " %12" PRIu64, name.c_str(), r.vertices, r.triangles, r.uncompressed_bytes);
     for (const gltf::CodecFigures* f : {&r.wavemesh, &r.draco7, &r.draco10}) {
+      const int width = f == &r.draco10 ? 10 : 9;
       if (f->ok) {
-        std::printf(" | %9" PRIu64 " %7.2f %7.3f", f->bytes, bitsPerVertex(f->bytes, r.vertices), f->decode_ms);
+        std::printf(" | %*" PRIu64 "%s %7.3f", width, f->bytes, f->compressed ? "" : "*", f->decode_ms);
       } else {
-        std::printf(" | %9s %7s %7s", "failed", "-", "-");
+        std::printf(" | %*s %7s", width, "failed", "-");
       }
     }
-    std::printf("\n");
+    std::printf(" | %6.3f %6.3f\n", ratio(r.wavemesh, r.draco10, false), ratio(r.wavemesh, r.draco10, true));
   };
   for (const gltf::PrimitiveComparison& r : rows) print(pointerText(r.mesh, r.primitive), r);
   print("total", total);
+  std::printf("(bytes, decode: Wavemesh / Draco cl10; * = left uncompressed by that codec)\n");
   for (const gltf::PrimitiveComparison& r : rows) {
     for (const auto& [name, f] : {std::pair<const char*, const gltf::CodecFigures*>{"wavemesh", &r.wavemesh},
                                   {"draco cl7", &r.draco7}, {"draco cl10", &r.draco10}}) {

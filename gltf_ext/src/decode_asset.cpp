@@ -1,13 +1,13 @@
 // The decode pass: EXT_wavemesh_compression (at full resolution or at a coarse level) and
 // KHR_draco_mesh_compression primitives expanded into plain accessors.
 #include <algorithm>
+#include <map>
 #include <string>
 
 #include "accessor_data.h"
 #include "draco_bridge.h"
 #include "passes.h"
 #include "primitive_data.h"
-#include "vertex_order.h"
 #include "workspace.h"
 
 namespace wavemesh {
@@ -75,16 +75,42 @@ class Decoder {
     }
   }
 
+  // The stream id of every semantic the extension maps (`map`: its "attributes" object, or
+  // one of its "targets"), checked against the stream's attributes.
+  std::map<std::string, const wavemesh::VertexAttribute*> streamAttributes(const Json& map, const std::string& ptr,
+                                                                           const wavemesh::DecodedMesh& mesh, bool target) {
+    std::map<std::string, const wavemesh::VertexAttribute*> out;
+    if (!map.is_object()) fail("PRIMITIVE_INVALID", ptr, "must be an object of stream ids");
+    for (auto& [semantic, id] : map.items()) {
+      if (!id.is_number_integer() || id.get<int64_t>() < 0)
+        fail("PRIMITIVE_INVALID", ptr + "/" + semantic, "a stream id must be a non-negative integer");
+      const int64_t value = id.get<int64_t>();
+      if (!target && semantic == "POSITION") {
+        if (value != 0) fail("PRIMITIVE_INVALID", ptr + "/POSITION", "POSITION must be stream id 0");
+        continue;
+      }
+      const wavemesh::VertexAttribute* found = nullptr;
+      for (const wavemesh::VertexAttribute& a : mesh.mesh.attributes)
+        if (a.id == value) found = &a;
+      if (!found) fail("STREAM_INVALID", ptr + "/" + semantic, "the stream has no attribute " + std::to_string(value));
+      out[semantic] = found;
+    }
+    return out;
+  }
+
+  // An accessor's format for a stream attribute, which must agree with the accessor's.
+  ElementFormat formatOf(const wavemesh::VertexAttribute& a, size_t accessor, const std::string& ptr) {
+    ElementFormat f = elementFormat(ws_.json()["accessors"][accessor], pointerOf("accessors", accessor));
+    if (f.component_type != a.component_type || f.components != a.components || f.normalized != a.normalized)
+      fail("STREAM_INVALID", ptr, "the stream attribute " + std::to_string(a.id) + " does not have the accessor's type");
+    return f;
+  }
+
   void decodeWavemesh(const std::vector<PrimitiveRef>& group, PrimitiveReport* r) {
     const PrimitiveRef& ref = group[0];
     const std::string ptr = ref.pointer + "/extensions/" + kExtensionName;
     size_t view = 0;
     const Json& e = extensionOf(ref, kExtensionName, ptr, &view);
-    for (auto& [semantic, id] : e["attributes"].items()) {
-      if (semantic != "POSITION" || id != 0)
-        fail("UNSUPPORTED_FEATURE", ptr + "/attributes/" + semantic,
-             "this decoder knows only the POSITION stream (id 0); attribute streams are a later version");
-    }
     const std::vector<uint8_t>& stream = ws_.viewBytes(view);
     wavemesh::StreamInfo info;
     wavemesh::Status s = wavemesh::readInfo(stream.data(), stream.size(), &info);
@@ -107,57 +133,64 @@ class Decoder {
         report_->warnings.push_back(Issue{"LEVEL_CLAMPED", ref.pointer,
                                           "has levels 0.." + std::to_string(last) + "; decoded in full"});
     }
-    wavemesh::DecodedMesh full;
-    s = wavemesh::decode(stream.data(), stream.size(), &full);
-    if (!s.ok()) fail("STREAM_INVALID", ptr, "the stream does not decode: " + statusText(s));
+    wavemesh::DecodedMesh mesh;
+    s = wavemesh::decode(stream.data(), stream.size(), &mesh, level);
+    if (!s.ok()) fail("STREAM_INVALID", ptr, "level " + std::to_string(level) + " does not decode: " + statusText(s));
     const size_t position = positionAccessor(ref);
     const Json& p = primitiveJson(ws_.json(), ref);
-    checkVertexCounts(ws_.json(), p, full.mesh.vertexCount(), ref.pointer);
+    checkVertexCounts(ws_.json(), p, info.vertices, ref.pointer);
 
-    wavemesh::DecodedMesh coarse;
-    std::vector<uint32_t> map;  // coarse vertex -> full vertex, when decoding a coarse level
-    if (level < last) {
-      s = wavemesh::decode(stream.data(), stream.size(), &coarse, level);
-      if (!s.ok()) fail("STREAM_INVALID", ptr, "level " + std::to_string(level) + " does not decode: " + statusText(s));
-      size_t ambiguous = 0;
-      if (!coarseToFullVertices(coarse.grid_positions, full.grid_positions, &map, &ambiguous))
-        fail("STREAM_INVALID", ptr, "the vertices of level " + std::to_string(level) + " do not match the full level's");
-      if (ambiguous > 0)
-        report_->warnings.push_back(Issue{"LEVEL_ATTRIBUTES_APPROXIMATE", ref.pointer,
-                                          std::to_string(ambiguous) + " vertices of level " + std::to_string(level) +
-                                              " may have the attributes of another vertex at the same position"});
-    }
-    const wavemesh::DecodedMesh& mesh = level < last ? coarse : full;
+    const auto inStream = streamAttributes(e["attributes"], ptr + "/attributes", mesh, false);
+    const Json noTargets = Json::array();
+    const Json& targetMaps = e.contains("targets") ? e["targets"] : noTargets;
+    if (!targetMaps.is_array() || (targetMaps.size() > 0 && (!p.contains("targets") || p["targets"].size() != targetMaps.size())))
+      fail("PRIMITIVE_INVALID", ptr + "/targets", "must be an array with one object per morph target of the primitive");
+    // An attribute outside the stream is in the full level's vertex order; a level's vertices
+    // are the first ones of the full level.
+    std::vector<uint32_t> prefix(mesh.mesh.vertexCount());
+    for (uint32_t i = 0; i < prefix.size(); ++i) prefix[i] = i;
+    const bool coarse = level < last;
 
     AccessorEditor editor(ws_, uses_, group);
+    auto expand = [&](const std::map<std::string, const wavemesh::VertexAttribute*>& mapped, const std::string& semantic,
+                      const Json& index, const std::string& where, bool bounds) -> Json {
+      auto it = mapped.find(semantic);
+      if (it == mapped.end()) return coarse ? Json(editor.gatherVertexAttribute(index.get<size_t>(), prefix)) : index;
+      const size_t accessor = index.get<size_t>();
+      const ElementFormat f = formatOf(*it->second, accessor, where);
+      const size_t out = editor.own(accessor, semantic);
+      editor.setData(out, it->second->data, f, Storage::kMain, kArrayBuffer, bounds);
+      return out;
+    };
     Json attributes = Json::object();
     for (auto& [semantic, index] : p["attributes"].items()) {
-      if (semantic == "POSITION" || map.empty()) {
-        attributes[semantic] = index;
-      } else {
-        attributes[semantic] = editor.gatherVertexAttribute(index.get<size_t>(), map);
-      }
+      if (semantic == "POSITION") continue;
+      attributes[semantic] = expand(inStream, semantic, index, ref.pointer + "/attributes/" + semantic, false);
     }
     Json targets;
     if (p.contains("targets")) {
       targets = Json::array();
-      for (const Json& target : p["targets"]) {
-        Json t = Json::object();
-        for (auto& [semantic, index] : target.items())
-          t[semantic] = map.empty() ? index : Json(editor.gatherVertexAttribute(index.get<size_t>(), map));
-        targets.push_back(std::move(t));
+      for (size_t t = 0; t < p["targets"].size(); ++t) {
+        const auto mapped = t < targetMaps.size() ? streamAttributes(targetMaps[t], ptr + "/targets/" + std::to_string(t), mesh, true)
+                                                  : std::map<std::string, const wavemesh::VertexAttribute*>();
+        Json out = Json::object();
+        for (auto& [semantic, index] : p["targets"][t].items())
+          out[semantic] = expand(mapped, semantic, index, ref.pointer + "/targets/" + std::to_string(t), semantic == "POSITION");
+        targets.push_back(std::move(out));
       }
     }
     const size_t newPosition = editor.own(position, "POSITION");
     editor.setData(newPosition, floatBytes(mesh.mesh.positions), floatVec3Format(), Storage::kMain, kArrayBuffer, true);
-    attributes["POSITION"] = newPosition;
+    Json ordered = Json::object();  // the attributes in their original order
+    for (auto& [semantic, index] : p["attributes"].items())
+      ordered[semantic] = semantic == "POSITION" ? Json(newPosition) : attributes[semantic];
     const size_t indices = editor.writeIndices(mesh.mesh.indices, mesh.mesh.vertexCount(), Storage::kMain);
     r->action = "wavemesh";
     r->vertices = static_cast<uint32_t>(mesh.mesh.vertexCount());
     r->triangles = static_cast<uint32_t>(mesh.mesh.triangleCount());
     r->bytes = stream.size();
     r->levels = last + 1;
-    finishPrimitive(group, attributes, targets, indices, kExtensionName);
+    finishPrimitive(group, ordered, targets, indices, kExtensionName);
   }
 
   void decodeDraco(const std::vector<PrimitiveRef>& group, PrimitiveReport* r) {

@@ -94,70 +94,139 @@ void describeInto(const Asset& asset, std::vector<PrimitiveInfo>* out) {
   }
 }
 
-void compareInto(const Asset& asset, int bits, std::vector<PrimitiveComparison>* rows) {
-  Asset work = asset;
-  Report report;
-  decodeInPlace(&work, DecodeOptions{}, &report);
-  Workspace ws(&work);
-  rows->clear();
-  for (const std::vector<PrimitiveRef>& group : groupPrimitives(ws.json())) {
-    const PrimitiveRef& ref = group[0];
-    const Json& p = primitiveJson(ws.json(), ref);
-    const int mode = primitiveMode(p, ref.pointer);
-    if (mode < kModeTriangles || !p["attributes"].contains("POSITION")) continue;
-    const size_t pa = p["attributes"]["POSITION"].get<size_t>();
-    const std::vector<float> positions = readVec3Floats(ws, pa, pointerOf("accessors", pa));
-    std::vector<uint32_t> triangles = triangleList(ws, p, mode, positions.size() / 3, ref.pointer);
-    if (triangles.empty()) continue;
-    // Referenced vertices only, in order of first use: both codecs see the same mesh.
-    wavemesh::Mesh mesh;
-    std::vector<int64_t> id(positions.size() / 3, -1);
-    for (uint32_t& v : triangles) {
-      if (id[v] < 0) {
-        id[v] = static_cast<int64_t>(mesh.positions.size() / 3);
-        mesh.positions.insert(mesh.positions.end(), &positions[3 * v], &positions[3 * v] + 3);
-      }
-      v = static_cast<uint32_t>(id[v]);
-    }
-    mesh.indices = std::move(triangles);
-    PrimitiveComparison row;
-    row.mesh = static_cast<int>(ref.mesh);
-    row.primitive = static_cast<int>(ref.primitive);
-    row.vertices = static_cast<uint32_t>(mesh.vertexCount());
-    row.triangles = static_cast<uint32_t>(mesh.triangleCount());
-    row.uncompressed_bytes = 12 * uint64_t{row.vertices} + 3 * uint64_t{row.triangles} * (row.vertices <= 0xFFFF ? 2 : 4);
+namespace {
 
-    wavemesh::EncodeOptions eo;
-    eo.position_bits = bits;
-    std::vector<uint8_t> stream;
-    wavemesh::StreamInfo info;
-    wavemesh::Status s = wavemesh::encode(mesh, eo, &stream, &info);
-    if (s.ok()) {
-      row.wavemesh.ok = true;
-      row.wavemesh.bytes = stream.size();
-      row.levels = static_cast<int>(info.levels.size());
-      row.wavemesh.decode_ms = medianMs([&] {
-        wavemesh::DecodedMesh decoded;
-        if (!wavemesh::decode(stream.data(), stream.size(), &decoded).ok()) row.wavemesh.ok = false;
-      });
-      if (!row.wavemesh.ok) row.wavemesh.error = "the stream does not decode";
-    } else {
-      row.wavemesh.error = s.message;
+// The bytes of every buffer view the primitives reference, each once (mesh bytes).
+uint64_t meshBytes(const Json& root, const std::vector<PrimitiveRef>& refs) {
+  const Json& accessors = arrayOrEmpty(root, "accessors");
+  const Json& views = arrayOrEmpty(root, "bufferViews");
+  std::vector<uint8_t> seen(views.size(), 0);
+  uint64_t total = 0;
+  auto view = [&](const Json& index) {
+    if (!index.is_number_integer() || index.get<int64_t>() < 0 || static_cast<size_t>(index.get<int64_t>()) >= views.size()) return;
+    const size_t v = index.get<size_t>();
+    if (!seen[v]) total += views[v].value("byteLength", uint64_t{0});
+    seen[v] = 1;
+  };
+  auto accessor = [&](const Json& index) {
+    if (!index.is_number_integer() || index.get<int64_t>() < 0 || static_cast<size_t>(index.get<int64_t>()) >= accessors.size()) return;
+    const Json& a = accessors[index.get<size_t>()];
+    if (a.contains("bufferView")) view(a["bufferView"]);
+    if (a.contains("sparse") && a["sparse"].is_object()) {
+      const Json& sp = a["sparse"];
+      if (sp.contains("indices") && sp["indices"].is_object() && sp["indices"].contains("bufferView")) view(sp["indices"]["bufferView"]);
+      if (sp.contains("values") && sp["values"].is_object() && sp["values"].contains("bufferView")) view(sp["values"]["bufferView"]);
     }
-    const std::vector<uint8_t> xyz = floatBytes(mesh.positions);
-    const std::vector<DracoInput> inputs = {{"POSITION", &xyz, floatVec3Format()}};
-    for (int level : {7, 10}) {
-      CodecFigures& f = level == 7 ? row.draco7 : row.draco10;
-      std::vector<uint8_t> draco;
-      std::vector<uint32_t> ids;
-      if (!dracoEncode(mesh.vertexCount(), mesh.indices, inputs, bits, level, &draco, &ids, &f.error)) continue;
+  };
+  for (const PrimitiveRef& ref : refs) {
+    const Json& p = primitiveJson(root, ref);
+    for (auto& [semantic, index] : p["attributes"].items()) accessor(index);
+    if (p.contains("indices")) accessor(p["indices"]);
+    if (p.contains("targets") && p["targets"].is_array())
+      for (const Json& t : p["targets"])
+        if (t.is_object())
+          for (auto& [semantic, index] : t.items()) accessor(index);
+    if (p.contains("extensions") && p["extensions"].is_object())
+      for (const char* name : {kExtensionName, kDracoExtensionName})
+        if (p["extensions"].contains(name) && p["extensions"][name].is_object() && p["extensions"][name].contains("bufferView"))
+          view(p["extensions"][name]["bufferView"]);
+  }
+  return total;
+}
+
+// The bytes of the compressed stream of a primitive (nullptr if it has none), and which.
+const char* streamOf(const Asset& a, const PrimitiveRef& ref, std::vector<uint8_t>* bytes) {
+  const Json& p = primitiveJson(a.json, ref);
+  if (!p.contains("extensions") || !p["extensions"].is_object()) return nullptr;
+  for (const char* name : {kExtensionName, kDracoExtensionName}) {
+    if (!p["extensions"].contains(name)) continue;
+    const Json& view = a.json["bufferViews"][p["extensions"][name]["bufferView"].get<size_t>()];
+    const std::vector<uint8_t>& buffer = a.buffers[view.value("buffer", size_t{0})];
+    const size_t offset = view.value("byteOffset", size_t{0});
+    bytes->assign(buffer.begin() + static_cast<std::ptrdiff_t>(offset),
+                  buffer.begin() + static_cast<std::ptrdiff_t>(offset + view["byteLength"].get<size_t>()));
+    return name;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void compareInto(const Asset& asset, const EncodeOptions& options, AssetComparison* out) {
+  Asset plain = asset;
+  Report report;
+  decodeInPlace(&plain, DecodeOptions{}, &report);
+  *out = AssetComparison();
+  const std::vector<PrimitiveRef> all = listPrimitives(plain.json);
+  std::vector<PrimitiveRef> firsts;
+  {
+    Workspace ws(&plain);
+    for (const std::vector<PrimitiveRef>& group : groupPrimitives(ws.json())) {
+      const PrimitiveRef& ref = group[0];
+      const Json& p = primitiveJson(ws.json(), ref);
+      const int mode = primitiveMode(p, ref.pointer);
+      if (mode < kModeTriangles || !p["attributes"].contains("POSITION")) continue;
+      PrimitiveComparison row;
+      row.mesh = static_cast<int>(ref.mesh);
+      row.primitive = static_cast<int>(ref.primitive);
+      const size_t pa = p["attributes"]["POSITION"].get<size_t>();
+      row.vertices = ws.json()["accessors"][pa].value("count", uint32_t{0});
+      row.triangles = static_cast<uint32_t>(triangleList(ws, p, mode, row.vertices, ref.pointer).size() / 3);
+      row.uncompressed_bytes = meshBytes(plain.json, {ref});
+      out->primitives.push_back(row);
+      firsts.push_back(ref);
+    }
+  }
+  out->total.mesh = -1;
+  out->total.uncompressed_bytes = meshBytes(plain.json, all);
+  for (const PrimitiveComparison& r : out->primitives) out->total.vertices += r.vertices, out->total.triangles += r.triangles;
+
+  struct Variant {
+    Codec codec;
+    int level;
+    CodecFigures PrimitiveComparison::*field;
+  };
+  for (const Variant& v : {Variant{Codec::kWavemesh, 0, &PrimitiveComparison::wavemesh},
+                           Variant{Codec::kDraco, 7, &PrimitiveComparison::draco7},
+                           Variant{Codec::kDraco, 10, &PrimitiveComparison::draco10}}) {
+    EncodeOptions o = options;
+    o.codec = v.codec;
+    o.draco_level = v.level;
+    o.fallback = false;
+    Asset encoded = plain;
+    const Status s = encodeAsset(&encoded, o, nullptr);
+    CodecFigures& total = out->total.*v.field;
+    if (!s.ok()) {
+      total.error = s.error.text();
+      for (PrimitiveComparison& r : out->primitives) (r.*v.field).error = total.error;
+      continue;
+    }
+    total.ok = true;
+    total.bytes = meshBytes(encoded.json, listPrimitives(encoded.json));
+    for (size_t i = 0; i < firsts.size(); ++i) {
+      CodecFigures& f = out->primitives[i].*v.field;
       f.ok = true;
-      f.bytes = draco.size();
-      f.decode_ms = medianMs([&] {
-        if (!dracoDecodeOnly(draco.data(), draco.size(), &f.error)) f.ok = false;
-      });
+      f.bytes = meshBytes(encoded.json, {firsts[i]});
+      std::vector<uint8_t> stream;
+      const char* kind = streamOf(encoded, firsts[i], &stream);
+      if (!kind) continue;
+      f.compressed = true;
+      if (std::string(kind) == kExtensionName) {
+        wavemesh::StreamInfo info;
+        if (wavemesh::readInfo(stream.data(), stream.size(), &info).ok()) out->primitives[i].levels = static_cast<int>(info.levels.size());
+        f.decode_ms = medianMs([&] {
+          wavemesh::DecodedMesh decoded;
+          if (!wavemesh::decode(stream.data(), stream.size(), &decoded).ok()) f.ok = false, f.error = "the stream does not decode";
+        });
+      } else {
+        f.decode_ms = medianMs([&] {
+          if (!dracoDecodeOnly(stream.data(), stream.size(), &f.error)) f.ok = false;
+        });
+      }
+      total.decode_ms += f.decode_ms;
+      total.compressed = total.compressed || f.compressed;
+      total.ok = total.ok && f.ok;
     }
-    rows->push_back(std::move(row));
   }
 }
 
@@ -167,10 +236,8 @@ Status describeAsset(const Asset& asset, std::vector<PrimitiveInfo>* primitives)
   return detail::guarded([&] { detail::describeInto(asset, primitives); });
 }
 
-Status compareCodecs(const Asset& asset, int position_bits, std::vector<PrimitiveComparison>* rows) {
-  if (position_bits < 8 || position_bits > 24)
-    return Status::Error("INVALID_ARGUMENT", "", "position bits must be in 8..24, not " + std::to_string(position_bits));
-  return detail::guarded([&] { detail::compareInto(asset, position_bits, rows); });
+Status compareCodecs(const Asset& asset, const EncodeOptions& options, AssetComparison* out) {
+  return detail::guarded([&] { detail::compareInto(asset, options, out); });
 }
 
 }  // namespace gltf

@@ -125,7 +125,7 @@ bool dracoDecodeOnly(const uint8_t* data, size_t size, std::string* why) {
 }
 
 bool dracoEncode(size_t points, const std::vector<uint32_t>& triangles, const std::vector<DracoInput>& attributes,
-                 int position_bits, int level, std::vector<uint8_t>* out, std::vector<uint32_t>* unique_ids,
+                 const DracoBits& bits, int level, std::vector<uint8_t>* out, std::vector<uint32_t>* unique_ids,
                  std::string* why) {
   draco::Mesh mesh;
   mesh.set_num_points(static_cast<uint32_t>(points));
@@ -151,8 +151,21 @@ bool dracoEncode(size_t points, const std::vector<uint32_t>& triangles, const st
     mesh.SetFace(draco::FaceIndex(static_cast<uint32_t>(f)),
                  {{draco::PointIndex(triangles[3 * f]), draco::PointIndex(triangles[3 * f + 1]),
                    draco::PointIndex(triangles[3 * f + 2])}});
+  // As Draco's own glTF and JavaScript encoders do (and so `gltf-transform draco`): equal
+  // attribute values and then equal points merged, so that split vertices are not seams.
+  if (!mesh.DeduplicateAttributeValues()) {
+    *why = "Draco could not deduplicate the attribute values";
+    return false;
+  }
+  mesh.DeduplicatePointIds();
   draco::Encoder encoder;
-  encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, position_bits);
+  const std::pair<draco::GeometryAttribute::Type, int> kinds[] = {{draco::GeometryAttribute::POSITION, bits.position},
+                                                                  {draco::GeometryAttribute::NORMAL, bits.normal},
+                                                                  {draco::GeometryAttribute::TEX_COORD, bits.texcoord},
+                                                                  {draco::GeometryAttribute::COLOR, bits.color},
+                                                                  {draco::GeometryAttribute::GENERIC, bits.generic}};
+  for (const auto& [kind, b] : kinds)
+    if (b > 0) encoder.SetAttributeQuantization(kind, b);
   encoder.SetSpeedOptions(10 - level, 10 - level);
   draco::EncoderBuffer buffer;
   const draco::Status status = encoder.EncodeMeshToBuffer(mesh, &buffer);

@@ -35,12 +35,17 @@ struct DracoInput {
   ElementFormat format;
 };
 
-// Encodes `points` points with `attributes` and the triangles. POSITION (float VEC3) is
-// quantized at `position_bits`; the other attributes are stored without quantization, so
-// they decode exactly. `level` is Draco's compression level 0..10. unique_ids[i] is the
-// Draco unique id of attributes[i].
+// Draco's quantization bits per kind of attribute (0: that kind unquantized, exact); float
+// attributes only, as Draco quantizes.
+struct DracoBits {
+  int position = 14, normal = 10, texcoord = 12, color = 8, generic = 12;
+};
+
+// Encodes `points` points with `attributes` and the triangles, each kind quantized at
+// `bits`. `level` is Draco's compression level 0..10. unique_ids[i] is the Draco unique id
+// of attributes[i].
 bool dracoEncode(size_t points, const std::vector<uint32_t>& triangles, const std::vector<DracoInput>& attributes,
-                 int position_bits, int level, std::vector<uint8_t>* out, std::vector<uint32_t>* unique_ids,
+                 const DracoBits& bits, int level, std::vector<uint8_t>* out, std::vector<uint32_t>* unique_ids,
                  std::string* why);
 
 }  // namespace detail

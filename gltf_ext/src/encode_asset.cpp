@@ -3,13 +3,14 @@
 // with Draco (every attribute in the stream).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <string>
 
 #include "accessor_data.h"
 #include "draco_bridge.h"
 #include "passes.h"
 #include "primitive_data.h"
-#include "vertex_order.h"
 #include "workspace.h"
 
 namespace wavemesh {
@@ -104,11 +105,46 @@ class Encoder {
     std::vector<uint32_t> triangles;
     size_t positionAccessor = 0;
     if (!readGeometry(ref, &positions, &triangles, &positionAccessor, why)) return false;
+    const Json& p = primitiveJson(ws_.json(), ref);
     wavemesh::Mesh mesh;
     mesh.positions = positions;
     mesh.indices = triangles;
+    // Every other attribute and morph target becomes a stream attribute (ids from 1; an
+    // accessor used twice is coded once). The formats are kept for the accessors written back.
+    std::map<size_t, uint32_t> idOfAccessor;
+    std::vector<ElementFormat> formats;
+    size_t weightSets = 0;
+    for (auto& [semantic, index] : p["attributes"].items()) weightSets += semantic.compare(0, 8, "WEIGHTS_") == 0;
+    auto add = [&](const std::string& semantic, size_t accessor, bool target) -> bool {
+      if (idOfAccessor.count(accessor)) return true;
+      ElementFormat f;
+      std::vector<uint8_t> dense = readElements(ws_, accessor, &f);
+      if (f.components > 4 || f.padded) {
+        *why = semantic + " is a " + f.type + " accessor; the stream holds SCALAR and VEC2..4 attributes";
+        return false;
+      }
+      wavemesh::VertexAttribute a;
+      a.id = static_cast<uint32_t>(mesh.attributes.size() + 1);
+      a.component_type = static_cast<uint16_t>(f.component_type);
+      a.components = static_cast<uint8_t>(f.components);
+      a.normalized = f.normalized;
+      chooseQuantization(semantic, target, f, weightSets, &a);
+      a.data = std::move(dense);
+      idOfAccessor[accessor] = a.id;
+      formats.push_back(f);
+      mesh.attributes.push_back(std::move(a));
+      return true;
+    };
+    for (auto& [semantic, index] : p["attributes"].items())
+      if (semantic != "POSITION" && !add(semantic, index.get<size_t>(), false)) return false;
+    if (p.contains("targets"))
+      for (const Json& target : p["targets"])
+        for (auto& [semantic, index] : target.items())
+          if (!add(semantic, index.get<size_t>(), true)) return false;
+
     wavemesh::EncodeOptions eo;
     eo.position_bits = options_.position_bits;
+    eo.weld = true;
     std::vector<uint8_t> stream;
     wavemesh::StreamInfo info;
     wavemesh::Status s = wavemesh::encode(mesh, eo, &stream, &info);
@@ -122,52 +158,95 @@ class Encoder {
       *why = "the stream just written does not decode (codec bug): " + statusText(s);
       return false;
     }
-    std::vector<uint8_t> used(positions.size() / 3, 0);
-    for (uint32_t v : triangles) used[v] = 1;
-    const std::vector<uint32_t> grid = gridPositions(positions, used, options_.position_bits);
-    std::vector<uint32_t> order;  // decoded vertex -> input vertex
-    if (!matchDecodedVertices(triangles, grid, decoded.mesh.indices, decoded.grid_positions, &order, why)) {
-      *why = "the decoded vertices cannot be matched to the input's: " + *why;
-      return false;
-    }
 
-    const Json& p = primitiveJson(ws_.json(), ref);
+    // The accessors describe the decoded mesh: with fallback they hold it, else they have
+    // no bufferView (count, type, component type and bounds only).
     AccessorEditor editor(ws_, uses_, group);
-    Json attributes = Json::object();
+    const Storage storage = options_.fallback ? Storage::kFallback : Storage::kNone;
+    std::map<uint32_t, size_t> written;  // stream id -> accessor written
+    auto writeAttribute = [&](size_t accessor, const std::string& semantic, bool bounds) {
+      const uint32_t id = idOfAccessor.at(accessor);
+      auto done = written.find(id);
+      if (done != written.end()) return done->second;
+      const size_t index = editor.own(accessor, semantic);
+      editor.setData(index, decoded.mesh.attributes[id - 1].data, formats[id - 1], storage, kArrayBuffer, bounds);
+      written[id] = index;
+      return index;
+    };
+    Json attributes = Json::object(), map = Json::object();
     for (auto& [semantic, index] : p["attributes"].items()) {
-      if (semantic == "POSITION") continue;
-      attributes[semantic] = editor.gatherVertexAttribute(index.get<size_t>(), order);
-    }
-    Json targets;
-    if (p.contains("targets")) {
-      targets = Json::array();
-      for (const Json& target : p["targets"]) {
-        Json t = Json::object();
-        for (auto& [semantic, index] : target.items()) t[semantic] = editor.gatherVertexAttribute(index.get<size_t>(), order);
-        targets.push_back(std::move(t));
+      if (semantic == "POSITION") {
+        const size_t position = editor.own(positionAccessor, "POSITION");
+        editor.setData(position, floatBytes(decoded.mesh.positions), floatVec3Format(), storage, kArrayBuffer, true);
+        attributes[semantic] = position;
+        map[semantic] = 0;
+      } else {
+        attributes[semantic] = writeAttribute(index.get<size_t>(), semantic, false);
+        map[semantic] = idOfAccessor.at(index.get<size_t>());
       }
     }
-    const Storage storage = options_.fallback ? Storage::kFallback : Storage::kNone;
-    const size_t position = editor.own(positionAccessor, "POSITION");
-    editor.setData(position, floatBytes(decoded.mesh.positions), floatVec3Format(), storage, kArrayBuffer, true);
-    Json reordered = Json::object();  // the attributes in their original order
-    for (auto& [semantic, index] : p["attributes"].items())
-      reordered[semantic] = semantic == "POSITION" ? Json(position) : attributes[semantic];
-
+    Json targets, targetMap;
+    if (p.contains("targets")) {
+      targets = Json::array();
+      targetMap = Json::array();
+      for (const Json& target : p["targets"]) {
+        Json t = Json::object(), m = Json::object();
+        for (auto& [semantic, index] : target.items()) {
+          t[semantic] = writeAttribute(index.get<size_t>(), "", semantic == "POSITION");
+          m[semantic] = idOfAccessor.at(index.get<size_t>());
+        }
+        targets.push_back(std::move(t));
+        targetMap.push_back(std::move(m));
+      }
+    }
     const size_t indices = editor.writeIndices(decoded.mesh.indices, decoded.mesh.vertexCount(), storage);
     Json levels = Json::array();
     for (const wavemesh::LevelInfo& l : info.levels)
       levels.push_back(Json{{"byteLength", l.bytes}, {"vertices", l.vertices}, {"triangles", l.triangles}});
-    Json extension = {{"bufferView", ws_.addView(std::move(stream), 0, 0, false)},
-                      {"attributes", {{"POSITION", 0}}},
-                      {"levels", std::move(levels)}};
+    Json extension = {{"bufferView", ws_.addView(std::move(stream), 0, 0, false)}, {"attributes", std::move(map)}};
+    if (!targetMap.is_null()) extension["targets"] = std::move(targetMap);
+    extension["levels"] = std::move(levels);
     r->action = "wavemesh";
     r->vertices = info.vertices;
     r->triangles = info.triangles;
     r->bytes = info.bytes;
     r->levels = static_cast<int>(info.levels.size());
-    apply(group, reordered, targets, indices, kExtensionName, std::move(extension));
+    apply(group, attributes, targets, indices, kExtensionName, std::move(extension));
     return true;
+  }
+
+  // How the stream stores one glTF attribute (spec/EXT_wavemesh_compression, "Attributes"):
+  // integers exactly; float normals and tangents in octahedral coordinates, skin weights on
+  // a grid that keeps their sum, everything else (morph target displacements included) on a
+  // grid over its bounding box, at the options' bits for the semantic (0: exactly; morph
+  // target POSITION displacements take generic_bits).
+  void chooseQuantization(const std::string& semantic, bool target, const ElementFormat& f, size_t weightSets,
+                          wavemesh::VertexAttribute* a) const {
+    using Q = wavemesh::AttributeQuantization;
+    a->quantization = Q::kExact;
+    a->bits = 0;
+    if (f.component_type != kFloat) return;
+    auto starts = [&semantic](const char* prefix) { return semantic.compare(0, std::strlen(prefix), prefix) == 0; };
+    int bits = options_.generic_bits;
+    Q q = Q::kGrid;
+    if (target) {  // displacements, on a grid of their own
+      bits = semantic == "NORMAL" || semantic == "TANGENT" ? options_.normal_bits
+             : starts("TEXCOORD_")                         ? options_.texcoord_bits
+             : starts("COLOR_")                            ? options_.color_bits
+                                                           : options_.generic_bits;
+    } else if ((semantic == "NORMAL" && f.components == 3) || (semantic == "TANGENT" && f.components == 4)) {
+      bits = options_.normal_bits, q = Q::kOctahedral;
+    } else if (starts("TEXCOORD_")) {
+      bits = options_.texcoord_bits;
+    } else if (starts("COLOR_")) {
+      bits = options_.color_bits;
+    } else if (starts("WEIGHTS_") && weightSets == 1 && f.components >= 2) {
+      bits = std::min(options_.generic_bits, 16), q = Q::kWeights;
+    }
+    if (bits <= 0) return;
+    if (q != Q::kGrid) bits = std::max(bits, 2);
+    a->quantization = q;
+    a->bits = static_cast<uint8_t>(bits);
   }
 
   bool encodeDraco(const std::vector<PrimitiveRef>& group, PrimitiveReport* r, std::string* why) {
@@ -206,7 +285,9 @@ class Encoder {
     for (size_t i = 0; i < semantics.size(); ++i) inputs.push_back({semantics[i], &values[i], formats[i]});
     std::vector<uint8_t> stream;
     std::vector<uint32_t> ids;
-    if (!dracoEncode(n, triangles, inputs, options_.position_bits, options_.draco_level, &stream, &ids, why)) return false;
+    const DracoBits bits{options_.position_bits, options_.normal_bits, options_.texcoord_bits, options_.color_bits,
+                         options_.generic_bits};
+    if (!dracoEncode(n, triangles, inputs, bits, options_.draco_level, &stream, &ids, why)) return false;
     std::vector<DracoOutput> outputs;
     for (size_t i = 0; i < semantics.size(); ++i) outputs.push_back({ids[i], formats[i], {}});
     size_t points = 0;
@@ -264,6 +345,12 @@ Status encodeAsset(Asset* asset, const EncodeOptions& options, Report* report) {
     return Status::Error("INVALID_ARGUMENT", "", "position bits must be in 8..24, not " + std::to_string(options.position_bits));
   if (options.draco_level < 0 || options.draco_level > 10)
     return Status::Error("INVALID_ARGUMENT", "", "the Draco level must be in 0..10");
+  if (options.normal_bits < 0 || options.normal_bits > 16 || options.normal_bits == 1)
+    return Status::Error("INVALID_ARGUMENT", "", "normal bits must be 0 (exact) or 2..16, not " + std::to_string(options.normal_bits));
+  for (const auto& [name, bits] : {std::pair<const char*, int>{"texcoord", options.texcoord_bits},
+                                   {"color", options.color_bits}, {"generic", options.generic_bits}})
+    if (bits < 0 || bits > 24)
+      return Status::Error("INVALID_ARGUMENT", "", std::string(name) + " bits must be 0 (exact) or 1..24, not " + std::to_string(bits));
   return detail::runOnCopy(&detail::encodeInPlace, asset, options, report);
 }
 

@@ -65,8 +65,6 @@ struct Issue {
 // Warning codes:
 //   PRIMITIVE_NOT_COMPRESSED  a triangle primitive was left as it was (the message says why)
 //   LEVEL_CLAMPED             a primitive has fewer levels than asked for
-//   LEVEL_ATTRIBUTES_APPROXIMATE  at a coarse level some vertices got the attributes of
-//                             another vertex at the same position (see decodeAsset)
 
 struct Status {
   Issue error;  // code empty: success
@@ -122,6 +120,15 @@ struct EncodeOptions {
   // Bits per coordinate of each primitive's own quantization grid (Draco's grid over the
   // primitive's bounding box), 8..24.
   int position_bits = 14;
+  // Bits of the other float attributes, the defaults of `gltf-transform draco`; 0 keeps that
+  // kind of attribute exactly, bit for bit. Integer attributes (JOINTS_n, normalized colours
+  // and texture coordinates, ...) are always kept exactly.
+  int normal_bits = 10;    // NORMAL and TANGENT, octahedral, 0 or 2..16
+  int texcoord_bits = 12;  // TEXCOORD_n, on a grid over their bounding box, 0..24
+  int color_bits = 8;      // COLOR_n, 0..24
+  int generic_bits = 12;   // WEIGHTS_n (their sum kept, 0 or 2..16), custom attributes and
+                           // morph target POSITION displacements, 0..24 (the displacements
+                           // of other semantics take their semantic's bits)
   // Keep the uncompressed POSITION and indices in a separate buffer (named "fallback") and
   // list the extension in extensionsUsed only; without it, those accessors have no
   // bufferView and the extension is also in extensionsRequired.
@@ -152,14 +159,15 @@ struct Report {
 // `asset` in place. Primitives already compressed (EXT_wavemesh_compression or
 // KHR_draco_mesh_compression) are decoded first and compressed again.
 //
-// Wavemesh: the stream holds POSITION and the triangles. Every other attribute (NORMAL,
-// TEXCOORD_n, COLOR_n, JOINTS_n, WEIGHTS_n, TANGENT, custom ones) and every morph target
-// keeps its exact values, rewritten in the decoded vertex order (found by decoding the
-// stream and matching decoded corners to input corners). Vertices no triangle uses are
-// dropped. A primitive whose corners cannot be matched is left uncompressed with a warning.
+// Wavemesh: the stream holds the triangles and every vertex attribute (POSITION, NORMAL,
+// TANGENT, TEXCOORD_n, COLOR_n, JOINTS_n, WEIGHTS_n, custom SCALAR/VECn ones) and every
+// morph target, quantized as EncodeOptions says, over the primitive's vertices welded by
+// position. The accessors then describe the decoded mesh (one vertex per distinct position
+// and attribute values). Vertices no triangle uses are dropped. A primitive with a matrix
+// attribute is left uncompressed with a warning.
 //
-// Draco: every attribute goes into the Draco stream, POSITION quantized, the others without
-// quantization (exact). Primitives with morph targets are left uncompressed (warning).
+// Draco: every attribute goes into the Draco stream, quantized at the same bits (Draco's
+// own quantization). Primitives with morph targets are left uncompressed (warning).
 //
 // Points and lines pass through. Accessors shared with something that is not compressed the
 // same way are copied rather than changed. Buffers are rebuilt: buffer 0 holds all data,
@@ -173,11 +181,11 @@ struct DecodeOptions {
 };
 
 // Expands every EXT_wavemesh_compression and KHR_draco_mesh_compression primitive into plain
-// accessors (float POSITION with min/max, indices), removes the extensions from the
-// primitives and from extensionsUsed/Required, drops fallback data, and rebuilds buffers.
-// At a coarse level, POSITION, indices and every other attribute and morph target are those
-// of the level's vertices; the attributes of a vertex are those of the full-level vertex it
-// becomes (see spec/EXT_wavemesh_compression/README.md, "Attributes at coarse levels").
+// accessors (float POSITION with min/max, indices, every attribute and morph target),
+// removes the extensions from the primitives and from extensionsUsed/Required, drops
+// fallback data, and rebuilds buffers. At a coarse level every attribute and morph target
+// is that of the level's vertices, from the stream (vertex i of a level is vertex i of the
+// full level, so an attribute kept outside the stream gives its first vertices).
 Status decodeAsset(Asset* asset, const DecodeOptions& options = {}, Report* report = nullptr);
 
 // ---- Description -------------------------------------------------------------------------
@@ -205,28 +213,39 @@ Status describeAsset(const Asset& asset, std::vector<PrimitiveInfo>* primitives)
 
 // ---- Comparison --------------------------------------------------------------------------
 
-// One codec's figures on one primitive: positions and connectivity only.
+// One codec's figures on one primitive, or on the whole asset.
 struct CodecFigures {
   bool ok = false;
   std::string error;
-  uint64_t bytes = 0;
-  double decode_ms = 0;  // median over repeated full decodes
+  uint64_t bytes = 0;      // mesh bytes (see below)
+  double decode_ms = 0;    // median over repeated full decodes of the stream(s), one thread
+  bool compressed = false; // the codec compressed it (Draco leaves morph targets alone)
 };
 
 struct PrimitiveComparison {
-  int mesh = 0;
+  int mesh = 0;                     // -1 for the whole asset
   int primitive = 0;
-  uint32_t vertices = 0;   // referenced vertices
+  uint32_t vertices = 0;            // vertices of the uncompressed primitive
   uint32_t triangles = 0;
-  uint64_t uncompressed_bytes = 0;  // float32 xyz + indices (uint16 when they fit, else uint32)
+  uint64_t uncompressed_bytes = 0;  // mesh bytes of the uncompressed asset
   int levels = 0;                   // Wavemesh levels
   CodecFigures wavemesh, draco7, draco10;
 };
 
-// Encodes the positions and triangles of every distinct triangle primitive (compressed ones
-// are decoded first) with Wavemesh and with Draco at compression levels 7 and 10 (Draco's
-// grid at the same bits, edgebreaker), and times full decodes of each stream.
-Status compareCodecs(const Asset& asset, int position_bits, std::vector<PrimitiveComparison>* rows);
+struct AssetComparison {
+  std::vector<PrimitiveComparison> primitives;  // one per distinct triangle primitive
+  PrimitiveComparison total;                    // the whole asset: every view once, times summed
+};
+
+// Mesh bytes: the bytes of every buffer view a mesh primitive references (attribute, index
+// and morph target accessors, and the compression extension's own view), each counted once.
+//
+// Encodes the asset (compressed primitives decoded first) with Wavemesh and with Draco at
+// compression levels 7 and 10 (edgebreaker), every attribute at the quantization of
+// `options` (its codec and Draco level are ignored), and measures the mesh bytes of each
+// distinct triangle primitive and of the whole asset, and the median full decode time of
+// each stream.
+Status compareCodecs(const Asset& asset, const EncodeOptions& options, AssetComparison* out);
 
 }  // namespace gltf
 }  // namespace wavemesh
