@@ -53,9 +53,9 @@ void appendFloat(float x, std::vector<uint8_t>* out) {
   appendValue(kUint32, u, out);
 }
 
-// Octahedral coordinates (spec 8.1): the unit vector projected on |x| + |y| + |z| = 1, the
-// lower half folded over the upper, then [-1, 1] mapped to 0 .. 2^bits - 1.
-void octEncode(double x, double y, double z, int bits, int32_t* u, int32_t* v) {
+}  // namespace
+
+void octahedralCoordinates(double x, double y, double z, int bits, int32_t* u, int32_t* v) {
   const double n = std::fabs(x) + std::fabs(y) + std::fabs(z);
   if (!(n > 0) || !std::isfinite(n)) {
     x = 0, y = 0, z = 1;
@@ -71,6 +71,8 @@ void octEncode(double x, double y, double z, int bits, int32_t* u, int32_t* v) {
   *u = static_cast<int32_t>(std::clamp(std::floor((x * 0.5 + 0.5) * maxq + 0.5), 0.0, maxq));
   *v = static_cast<int32_t>(std::clamp(std::floor((y * 0.5 + 0.5) * maxq + 0.5), 0.0, maxq));
 }
+
+namespace {
 
 // The decoder's unit vector of (u, v), in float32 arithmetic as spec 8.1 writes it.
 void octDecode(int32_t u, int32_t v, int bits, float out[3]) {
@@ -177,7 +179,7 @@ Status quantizeAttribute(const VertexAttribute& a, const std::vector<uint8_t>& u
   if (a.quantization == Q::kOctahedral) {
     for (size_t v = 0; v < n; ++v) {
       if (!used[v]) continue;
-      octEncode(readFloat(a, v, 0), readFloat(a, v, 1), readFloat(a, v, 2), a.bits, &q[v * k], &q[v * k + 1]);
+      octahedralCoordinates(readFloat(a, v, 0), readFloat(a, v, 1), readFloat(a, v, 2), a.bits, &q[v * k], &q[v * k + 1]);
       if (a.components == 4) q[v * k + 2] = readFloat(a, v, 3) < 0 ? 1 : 0;
     }
     return Status::Ok();

@@ -48,6 +48,12 @@ bool channelInRange(const AttributeLayout& layout, int channel, int32_t value);
 // A vertex's channels of a kWeights attribute leave a non-negative last weight.
 bool weightsInRange(const AttributeLayout& layout, const int32_t* channels);
 
+// Octahedral coordinates (spec 8.1): the vector (any length but 0, which gives +z) projected
+// on |x| + |y| + |z| = 1, the lower half folded over the upper, then [-1, 1] mapped to
+// 0 .. 2^bits - 1 with rounding, in double arithmetic. The encoder's quantization of normals,
+// and both sides' normal prediction from the geometry (wedges.h).
+void octahedralCoordinates(double x, double y, double z, int bits, int32_t* u, int32_t* v);
+
 // How far right channel differences are shifted before they are compared across
 // attributes (the seams' consistency measure, spec 8.4): about 10 significant bits each.
 int channelShift(const AttributeLayout& layout);

@@ -175,11 +175,17 @@ struct StreamDecoder::State {
   Status decodeWedges(int k, RangeDecoder& rc, uint32_t firstNew, const std::vector<Parents>& parents) {
     const bool last = k + 1 == levelCount();
     const uint64_t limit = last ? header.fullVertices : header.levels[k].outputVertices;
+    std::vector<VertexGeometry> normals;
+    if (k > 0 && wantsNormals(channels))
+      newVertexNormals(triangles, positions.data(), firstNew, static_cast<uint32_t>(parents.size()), &normals);
     for (size_t i = 0; i < parents.size(); ++i) {
       const uint32_t v = firstNew + static_cast<uint32_t>(i);
+      VertexGeometry g = normals.empty() ? VertexGeometry() : normals[i];
+      if (k > 0) g.positions = positions.data();
+      g.vertex = v;
       if (owner[v] != v) {
         addCopy(&wedges, v, owner[v]);
-      } else if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, v, parents[i], limit)) {
+      } else if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, v, parents[i], g, limit)) {
         return corrupt(k, "bad attribute values");
       }
     }
@@ -190,7 +196,7 @@ struct StreamDecoder::State {
     const uint32_t decoded = static_cast<uint32_t>(owner.size());
     const uint32_t extras = static_cast<uint32_t>(side.extraPositions.size() / 3);
     for (uint32_t e = 0; e < extras; ++e)
-      if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, decoded + e, Parents(), limit))
+      if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, decoded + e, Parents(), VertexGeometry(), limit))
         return corrupt(k, "bad attribute values of the side data's vertices");
     if (wedges.wedges() != limit) return corrupt(k, "the wedges do not match the header's vertex count");
     finalCorners.clear();

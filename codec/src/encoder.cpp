@@ -241,7 +241,9 @@ struct WrittenLevels {
   std::vector<uint32_t> baseTriangles;       // decoder numbering
   std::vector<uint32_t> decToGlobal;
   std::vector<std::vector<Parents>> parents;  // per chunk 1..: the new vertices' parents
+  std::vector<std::vector<VertexGeometry>> normals;  // per chunk 1..: their face normals, if wanted
   std::vector<uint32_t> finalTriangles;      // the last level, decoder numbering
+  std::vector<int32_t> positions;            // grid positions, decoder numbering
   int failedLevel = -1;                      // pyramid index whose check failed, or -1
 };
 
@@ -249,7 +251,7 @@ struct WrittenLevels {
 // `scratch` holds globalCount -1s, and does again on return.
 void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>& base,
                  const std::vector<int32_t>& globalPositions, uint32_t globalCount, const EncodeOptions& options,
-                 std::vector<int32_t>* scratch, WrittenLevels* w) {
+                 bool normals, std::vector<int32_t>* scratch, WrittenLevels* w) {
   const int bits = options.position_bits;
   const bool midpointOnly = options.prediction == EncodeOptions::Prediction::kMidpointOnly;
   w->decToGlobal.clear();
@@ -337,7 +339,10 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     }
     std::vector<Parents> parents;
     newVertexParents(current, refined.splitEdge, refined.centreFace, {}, &parents);
+    std::vector<VertexGeometry> levelNormals;
+    if (normals) newVertexNormals(refined.triangles, pos.data(), coarseVertices, static_cast<uint32_t>(parents.size()), &levelNormals);
     w->parents.push_back(std::move(parents));
+    w->normals.push_back(std::move(levelNormals));
     std::vector<uint8_t> chunk;
     appendSubStream(kRefinement, conn, &chunk);
     appendSubStream(kResiduals, geom, &chunk);
@@ -350,6 +355,7 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     if (options.progress) options.progress(0.5 + 0.5 * (levels.size() - i) / levels.size());
   }
   w->finalTriangles = std::move(current);
+  w->positions = std::move(pos);
 }
 
 // The input as the connectivity sees it: vertices welded (or not), each with its wedges.
@@ -579,7 +585,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   WrittenLevels written;
   for (;;) {
     written = WrittenLevels();
-    writeLevels(levels, current, globalPositions, cut.vertexCount, options, &scratch, &written);
+    writeLevels(levels, current, globalPositions, cut.vertexCount, options, wantsNormals(channels), &scratch, &written);
     if (written.failedLevel < 0) break;
     current = toManifoldIds(std::move(levels[written.failedLevel].fine), levels[written.failedLevel].ids);
     levels.resize(written.failedLevel);
@@ -628,26 +634,34 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     WedgeTable table;
     table.channels = C;
     std::vector<int32_t> values;
-    auto codeVertex = [&](RangeEncoder& rc, uint32_t v, const Parents& p) {
+    auto codeVertex = [&](RangeEncoder& rc, uint32_t v, const Parents& p, const VertexGeometry& g) {
       if (v < decoded && owner[v] != v) return addCopy(&table, v, owner[v]);
       const std::vector<uint32_t>& reps = welded.reps[weldedOf(v)];
       values.clear();
       for (uint32_t r : reps) values.insert(values.end(), &inputChannels[size_t{r} * C], &inputChannels[size_t{r} * C] + C);
-      encodeVertexWedges(rc, models, channels, &table, v, p, values.data(), static_cast<uint32_t>(reps.size()));
+      encodeVertexWedges(rc, models, channels, &table, v, p, g, values.data(), static_cast<uint32_t>(reps.size()));
     };
     const size_t levelCount = written.chunks.size();
     uint32_t next = 0;
     for (size_t k = 0; k < levelCount; ++k) {
       std::vector<uint8_t> bytes;
       RangeEncoder rc(&bytes);
-      for (size_t i = 0; next < written.entries[k].vertices; ++next, ++i)
-        codeVertex(rc, next, k == 0 ? Parents() : [&] {
-          Parents p = written.parents[k - 1][i];
+      for (size_t i = 0; next < written.entries[k].vertices; ++next, ++i) {
+        Parents p;
+        VertexGeometry g;
+        if (k > 0) {
+          p = written.parents[k - 1][i];
           for (int j = 0; j < p.count; ++j) p.id[j] = owner[p.id[j]];
-          return p;
-        }());
+          p.opposite = owner[p.opposite];
+          if (!written.normals[k - 1].empty()) g = written.normals[k - 1][i];
+          g.positions = written.positions.data();
+        }
+        g.vertex = next;
+        codeVertex(rc, next, p, g);
+      }
       if (k + 1 == levelCount) {
-        for (size_t e = 0; e < cut.extraVertices.size(); ++e) codeVertex(rc, decoded + static_cast<uint32_t>(e), Parents());
+        for (size_t e = 0; e < cut.extraVertices.size(); ++e)
+          codeVertex(rc, decoded + static_cast<uint32_t>(e), Parents(), VertexGeometry());
         std::vector<uint32_t> corners, weldedCorners, local, wedges;
         corners.reserve(written.finalTriangles.size() + side.sideTriangles.size());
         for (uint32_t v : written.finalTriangles) corners.push_back(owner[v]);

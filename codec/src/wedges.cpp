@@ -1,6 +1,7 @@
 #include "wedges.h"
 
 #include <algorithm>
+#include <climits>
 
 #include "bit_length.h"
 
@@ -10,7 +11,10 @@ namespace {
 constexpr int kMaxTuples = 8;       // parent wedge tuples kept as candidates
 constexpr int kMaxEnumerated = 64;  // combinations looked at (tuples, corner choices)
 
-enum Kind { kParents = 0, kSameVertex = 1, kPrevious = 2 };
+enum Kind { kParents = 0, kSameVertex = 1, kPrevious = 2, kParametric = 3, kGeometric = 4, kFace = 5, kKinds = 6 };
+constexpr int kMaxCandidates = kMaxTuples + 2 + 1 + 6 + kMaxTuples;
+constexpr int kParametricTuples = 2;  // the parents' first tuples extended to the vertex
+constexpr int kFraction = 16;         // fixed-point bits of the triangle parameters
 
 struct Tuple {
   uint32_t w[3];
@@ -19,9 +23,37 @@ struct Tuple {
 
 struct Candidate {
   Kind kind;
-  int n;          // wedges averaged (0: the value 0)
+  int n;          // wedges averaged (0: the value 0); kParametric: the triangle's wedges
   uint32_t w[3];
 };
+
+// The parameters (s, t) of position P in the plane of triangle (A, B, C): the least-squares
+// solution of P - A = s (B - A) + t (C - A), each as floor(value * 2^16) clamped to
+// [-2^20, 2^20]; false for a degenerate triangle.
+bool triangleParameters(const int32_t* pos, uint32_t a, uint32_t b, uint32_t c, uint32_t p, int64_t* s, int64_t* t) {
+  int64_t e1[3], e2[3], d[3];
+  for (int ax = 0; ax < 3; ++ax) {
+    e1[ax] = int64_t{pos[3 * size_t{b} + ax]} - pos[3 * size_t{a} + ax];
+    e2[ax] = int64_t{pos[3 * size_t{c} + ax]} - pos[3 * size_t{a} + ax];
+    d[ax] = int64_t{pos[3 * size_t{p} + ax]} - pos[3 * size_t{a} + ax];
+  }
+  auto dot = [](const int64_t* x, const int64_t* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  const __int128 g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2), r1 = dot(d, e1), r2 = dot(d, e2);
+  const __int128 det = g11 * g22 - g12 * g12;
+  if (det <= 0) return false;
+  auto fixedPoint = [&det](__int128 num) {
+    const __int128 x = num * (__int128{1} << kFraction);
+    __int128 q = x / det;
+    if (x % det != 0 && x < 0) --q;  // floor (det > 0)
+    const __int128 limit = __int128{1} << 20;
+    return static_cast<int64_t>(q < -limit ? -limit : q > limit ? limit : q);
+  };
+  *s = fixedPoint(r1 * g22 - r2 * g12);
+  *t = fixedPoint(r2 * g11 - r1 * g12);
+  return true;
+}
+
+int32_t clampToInt32(int64_t x) { return static_cast<int32_t>(std::clamp<int64_t>(x, INT32_MIN, INT32_MAX)); }
 
 // The parents' wedge tuples, most alike first (stable: mixed-radix order on ties).
 int parentTuples(const AttributeChannels& ac, const WedgeTable& t, const Parents& p, Tuple* out) {
@@ -45,13 +77,72 @@ int parentTuples(const AttributeChannels& ac, const WedgeTable& t, const Parents
   return n;
 }
 
-// Candidates of wedge j of vertex v (its wedges start at `start`): its earlier wedges, the
-// latest first, then the parents' tuples, or the previous wedge (or 0) without parents.
-int candidates(const Parents& p, const Tuple* tuples, int tupleCount, uint32_t start, uint32_t j, Candidate* out) {
+// What one vertex's candidates are built from.
+struct VertexCandidates {
+  const Parents* p = nullptr;
+  Tuple tuples[kMaxTuples];
+  int tupleCount = 0;
+  // The triangles the first tuples are extended over (kParametric), with the vertex's
+  // parameters in their plane.
+  uint32_t triangle[kParametricTuples][3];
+  int triangles = 0;
+  int64_t s = 0, t = 0;
+  int faces = 0;  // face normals offered (kFace), those of VertexGeometry
+};
+
+// The opposite vertex's wedge most alike the tuple's two (the first on ties).
+uint32_t closestWedge(const AttributeChannels& ac, const WedgeTable& t, uint32_t v, const uint32_t* w) {
+  uint32_t best = t.first[v];
+  uint64_t bestDistance = UINT64_MAX;
+  for (uint32_t k = 0; k < t.count[v] && k < kMaxEnumerated; ++k) {
+    const uint32_t x = t.first[v] + k;
+    const uint64_t d = wedgeDistance(ac, t.value(x), t.value(w[0])) + wedgeDistance(ac, t.value(x), t.value(w[1]));
+    if (d < bestDistance) bestDistance = d, best = x;
+  }
+  return best;
+}
+
+void prepare(const AttributeChannels& ac, const WedgeTable& t, const Parents& p, const VertexGeometry& g, VertexCandidates* vc) {
+  vc->p = &p;
+  vc->faces = g.faces;
+  vc->tupleCount = p.count > 0 ? parentTuples(ac, t, p, vc->tuples) : 0;
+  vc->triangles = 0;
+  if (p.count > 0 && g.positions) {
+    const uint32_t c = p.count == 3 ? p.id[2] : p.opposite;
+    if (triangleParameters(g.positions, p.id[0], p.id[1], c, g.vertex, &vc->s, &vc->t)) {
+      for (int i = 0; i < vc->tupleCount && i < kParametricTuples; ++i) {
+        uint32_t* w = vc->triangle[vc->triangles++];
+        w[0] = vc->tuples[i].w[0], w[1] = vc->tuples[i].w[1];
+        w[2] = p.count == 3 ? vc->tuples[i].w[2] : closestWedge(ac, t, c, w);
+      }
+    }
+  }
+}
+
+bool parametric(const AttributeLayout& a) {
+  return a.desc.quantization == AttributeQuantization::kGrid ||
+         (a.desc.quantization == AttributeQuantization::kExact && a.desc.component_type == kFloat32);
+}
+bool geometric(const AttributeLayout& a) { return a.desc.quantization == AttributeQuantization::kOctahedral && a.desc.components == 3; }
+
+// Candidates of attribute `a` of wedge j of vertex v (its wedges start at `start`): its
+// earlier wedges, the latest first; the parents' first tuples extended to the vertex
+// (grid and exact float attributes); the summed face normal then each distinct face normal
+// around it (3-vector octahedral attributes); the parents' tuples; or, without parents, the
+// previous wedge (or 0).
+int candidates(const VertexCandidates& vc, const AttributeLayout& a, uint32_t start, uint32_t j, Candidate* out) {
+  const Parents& p = *vc.p;
   int n = 0;
   for (uint32_t k = j; k-- > 0 && n < kMaxTuples;) out[n++] = {kSameVertex, 1, {start + k, 0, 0}};
   if (p.count > 0) {
-    for (int i = 0; i < tupleCount; ++i) out[n++] = {kParents, p.count, {tuples[i].w[0], tuples[i].w[1], tuples[i].w[2]}};
+    if (parametric(a))
+      for (int i = 0; i < vc.triangles; ++i) out[n++] = {kParametric, 3, {vc.triangle[i][0], vc.triangle[i][1], vc.triangle[i][2]}};
+    if (geometric(a)) {
+      out[n++] = {kGeometric, 0, {0, 0, 0}};
+      for (int i = 0; i < vc.faces; ++i) out[n++] = {kFace, 0, {static_cast<uint32_t>(i), 0, 0}};
+    }
+    for (int i = 0; i < vc.tupleCount; ++i)
+      out[n++] = {kParents, p.count, {vc.tuples[i].w[0], vc.tuples[i].w[1], vc.tuples[i].w[2]}};
   } else if (j == 0) {
     out[n++] = start > 0 ? Candidate{kPrevious, 1, {start - 1, 0, 0}} : Candidate{kPrevious, 0, {0, 0, 0}};
   }
@@ -60,8 +151,23 @@ int candidates(const Parents& p, const Tuple* tuples, int tupleCount, uint32_t s
 
 int32_t floorMean(int64_t sum, int n) { return static_cast<int32_t>(sum >= 0 ? sum / n : -((-sum + n - 1) / n)); }
 
-void predict(const WedgeTable& t, const Candidate& c, int firstChannel, int channels, int32_t* out) {
-  for (int k = 0; k < channels; ++k) {
+void predict(const WedgeTable& t, const VertexCandidates& vc, const VertexGeometry& g, const AttributeLayout& a,
+             const Candidate& c, int firstChannel, int32_t* out) {
+  if (c.kind == kGeometric || c.kind == kFace) {
+    const int64_t* n = c.kind == kGeometric ? g.normal : g.face[c.w[0]];
+    octahedralCoordinates(static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2]), a.desc.bits, &out[0], &out[1]);
+    return;
+  }
+  for (int k = 0; k < a.channels; ++k) {
+    if (c.kind == kParametric) {
+      const int64_t va = t.value(c.w[0])[firstChannel + k], vb = t.value(c.w[1])[firstChannel + k],
+                    vcc = t.value(c.w[2])[firstChannel + k];
+      const __int128 offset = __int128{vc.s} * (vb - va) + __int128{vc.t} * (vcc - va) + (int64_t{1} << (kFraction - 1));
+      const __int128 limit = __int128{1} << 62;
+      const __int128 clamped = offset < -limit ? -limit : offset > limit ? limit : offset;
+      out[k] = clampToInt32(va + static_cast<int64_t>(clamped >> kFraction));
+      continue;
+    }
     int64_t sum = 0;
     for (int i = 0; i < c.n; ++i) sum += t.value(c.w[i])[firstChannel + k];
     out[k] = c.n ? floorMean(sum, c.n) : 0;
@@ -170,7 +276,7 @@ void cornerWedges(const AttributeChannels& ac, const WedgeTable& t, const uint32
 
 void WedgeModels::init(const AttributeChannels& ac) {
   candidate.assign(2 * ac.layouts.size() * kCandidateModels, BitModel());
-  residual.assign(3 * static_cast<size_t>(ac.channels), SIntModel());
+  residual.assign(kKinds * static_cast<size_t>(ac.channels), SIntModel());
 }
 
 void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int32_t>& splitEdge,
@@ -183,6 +289,7 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
     const size_t next = static_cast<size_t>(h) - static_cast<size_t>(h) % 3 + (static_cast<size_t>(h) % 3 + 1) % 3;
     p->id[0] = own(coarse[static_cast<size_t>(h)]);
     p->id[1] = own(coarse[next]);
+    p->opposite = own(coarse[static_cast<size_t>(h) - static_cast<size_t>(h) % 3 + (static_cast<size_t>(h) % 3 + 2) % 3]);
     (p++)->count = 2;
   }
   for (uint32_t f : centreFace) {
@@ -197,33 +304,69 @@ void addCopy(WedgeTable* t, uint32_t v, uint32_t target) {
   t->count[v] = 0;
 }
 
+bool wantsNormals(const AttributeChannels& ac) {
+  for (const AttributeLayout& a : ac.layouts)
+    if (geometric(a)) return true;
+  return false;
+}
+
+void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t first, uint32_t count,
+                      std::vector<VertexGeometry>* out) {
+  out->assign(count, VertexGeometry());
+  auto parallel = [](const int64_t* a, const int64_t* b) {
+    const __int128 c0 = __int128{a[1]} * b[2] - __int128{a[2]} * b[1], c1 = __int128{a[2]} * b[0] - __int128{a[0]} * b[2],
+                   c2 = __int128{a[0]} * b[1] - __int128{a[1]} * b[0];
+    const __int128 dot = __int128{a[0]} * b[0] + __int128{a[1]} * b[1] + __int128{a[2]} * b[2];
+    return c0 == 0 && c1 == 0 && c2 == 0 && dot > 0;
+  };
+  for (size_t f = 0; f + 2 < triangles.size(); f += 3) {
+    const uint32_t* v = &triangles[f];
+    if (v[0] < first && v[1] < first && v[2] < first) continue;
+    int64_t e1[3], e2[3];
+    for (int ax = 0; ax < 3; ++ax) {
+      e1[ax] = int64_t{positions[3 * size_t{v[1]} + ax]} - positions[3 * size_t{v[0]} + ax];
+      e2[ax] = int64_t{positions[3 * size_t{v[2]} + ax]} - positions[3 * size_t{v[0]} + ax];
+    }
+    const int64_t n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    if (n[0] == 0 && n[1] == 0 && n[2] == 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      if (v[k] < first || v[k] - first >= count) continue;
+      VertexGeometry& g = (*out)[v[k] - first];
+      for (int ax = 0; ax < 3; ++ax) g.normal[ax] += n[ax];
+      bool known = false;
+      for (int i = 0; i < g.faces && !known; ++i) known = parallel(g.face[i], n);
+      if (!known && g.faces < VertexGeometry::kFaces) std::copy(n, n + 3, g.face[g.faces++]);
+    }
+  }
+}
+
 void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,
-                        const Parents& p, const int32_t* values, uint32_t n) {
+                        const Parents& p, const VertexGeometry& g, const int32_t* values, uint32_t n) {
   startVertex(t, v);
   const uint32_t start = t->wedges();
   if (ac.channels > 0) m.count[countContext(*t, p, start)].encode(rc, n - 1);
-  Tuple tuples[kMaxTuples];
-  const int tupleCount = p.count > 0 ? parentTuples(ac, *t, p, tuples) : 0;
+  VertexCandidates vc;
+  prepare(ac, *t, p, g, &vc);
   t->count[v] = n;
   for (uint32_t j = 0; j < n; ++j) {
-    Candidate cands[2 * kMaxTuples];
-    const int nc = candidates(p, tuples, tupleCount, start, j, cands);
     const int32_t* value = values + size_t{j} * ac.channels;
     for (size_t a = 0; a < ac.layouts.size(); ++a) {
+      Candidate cands[kMaxCandidates];
+      const int nc = candidates(vc, ac.layouts[a], start, j, cands);
       const int f = ac.first[a], k = ac.layouts[a].channels;
       int best = 0;
       uint64_t bestCost = UINT64_MAX;
       int32_t pred[4];
       for (int c = 0; c < nc; ++c) {
-        predict(*t, cands[c], f, k, pred);
+        predict(*t, vc, g, ac.layouts[a], cands[c], f, pred);
         uint64_t cost = static_cast<uint64_t>(c);
         for (int i = 0; i < k; ++i) cost += residualCost(wrapSub(value[f + i], pred[i]));
         if (cost < bestCost) bestCost = cost, best = c;
       }
       codeIndex(rc, candidateModels(m, static_cast<int>(a), j), best, nc);
-      predict(*t, cands[best], f, k, pred);
+      predict(*t, vc, g, ac.layouts[a], cands[best], f, pred);
       for (int i = 0; i < k; ++i)
-        m.residual[3 * static_cast<size_t>(f + i) + cands[best].kind].encode(rc, wrapSub(value[f + i], pred[i]));
+        m.residual[kKinds * static_cast<size_t>(f + i) + cands[best].kind].encode(rc, wrapSub(value[f + i], pred[i]));
     }
     t->values.insert(t->values.end(), value, value + ac.channels);
     t->owner.push_back(v);
@@ -231,7 +374,7 @@ void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannel
 }
 
 bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,
-                        const Parents& p, uint64_t maxWedges) {
+                        const Parents& p, const VertexGeometry& g, uint64_t maxWedges) {
   startVertex(t, v);
   const uint32_t start = t->wedges();
   uint32_t n = 1;
@@ -241,22 +384,22 @@ bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannel
     n = extra + 1;
   }
   if (uint64_t{start} + n > maxWedges) return false;
-  Tuple tuples[kMaxTuples];
-  const int tupleCount = p.count > 0 ? parentTuples(ac, *t, p, tuples) : 0;
+  VertexCandidates vc;
+  prepare(ac, *t, p, g, &vc);
   t->count[v] = n;
   for (uint32_t j = 0; j < n; ++j) {
-    Candidate cands[2 * kMaxTuples];
-    const int nc = candidates(p, tuples, tupleCount, start, j, cands);
     const size_t at = t->values.size();
     t->values.resize(at + ac.channels);
     for (size_t a = 0; a < ac.layouts.size(); ++a) {
+      Candidate cands[kMaxCandidates];
+      const int nc = candidates(vc, ac.layouts[a], start, j, cands);
       const int f = ac.first[a], k = ac.layouts[a].channels;
       const int c = decodeIndex(rc, candidateModels(m, static_cast<int>(a), j), nc);
       int32_t pred[4];
-      predict(*t, cands[c], f, k, pred);
+      predict(*t, vc, g, ac.layouts[a], cands[c], f, pred);
       for (int i = 0; i < k; ++i) {
         int32_t r;
-        if (!decodeResidual(rc, m.residual[3 * static_cast<size_t>(f + i) + cands[c].kind], &r)) return false;
+        if (!decodeResidual(rc, m.residual[kKinds * static_cast<size_t>(f + i) + cands[c].kind], &r)) return false;
         const int32_t x = wrapAdd(pred[i], r);
         if (!channelInRange(ac.layouts[a], i, x)) return false;
         t->values[at + f + i] = x;

@@ -6,8 +6,10 @@
 //   - when a vertex appears (base mesh, a refinement level, the side data's extra vertices)
 //     its wedge count and every wedge's channel values are coded, each attribute predicted
 //     from one candidate: an earlier wedge of the same vertex, the mean of one wedge of
-//     each parent (the parents' wedge tuples ordered by how alike they are), or for a vertex
-//     without parents the previous wedge;
+//     each parent (the parents' wedge tuples ordered by how alike they are), the values of a
+//     coarse triangle's wedges extended to the new vertex's position (its parameters in
+//     the triangle's plane), for normals the normal of the level's faces around the vertex,
+//     or for a vertex without parents the previous wedge;
 //   - at a coarse level each corner takes the wedge of its vertex that is most alike the
 //     wedges of the other two corners (cornerWedges): nothing is coded, and the level is
 //     a renderable mesh without cracks (positions are per vertex, not per wedge);
@@ -59,18 +61,38 @@ struct WedgeModels {
   static constexpr int kCandidateModels = 8;
   UIntModel count[3];
   std::vector<BitModel> candidate;     // per attribute x (first wedge, later wedge) x position
-  std::vector<SIntModel> residual;     // per channel x predictor kind (parents, same vertex, previous)
+  std::vector<SIntModel> residual;     // per channel x predictor kind (wedges.cpp, Kind)
   BitModel cornerPredicted[3];
   UIntModel cornerOther;
 
   void init(const AttributeChannels& ac);
 };
 
-// A vertex's parents: 2 (edge child), 3 (face centre) or 0 (base and extra vertices).
+// A vertex's parents: 2 (edge child), 3 (face centre) or 0 (base and extra vertices); for an
+// edge child also the vertex opposite its edge in the coarse face of the split half-edge.
 struct Parents {
   uint32_t id[3];
   int count = 0;
+  uint32_t opposite = 0;
 };
+
+// What both sides know of a new vertex beyond its parents when its wedges are coded: the
+// grid positions of the level (3 per vertex; null for vertices without parents) and the sum
+// of the (b - a) x (c - a) normals of the level's faces around it.
+struct VertexGeometry {
+  static constexpr int kFaces = 6;
+  const int32_t* positions = nullptr;
+  uint32_t vertex = 0;
+  int64_t normal[3] = {0, 0, 0};
+  // The first kFaces pairwise non-parallel face normals around it, in face order (where an
+  // attribute is split at a crease, each side's normal is one of its faces').
+  int64_t face[kFaces][3] = {};
+  int faces = 0;
+};
+
+// The VertexGeometry normals of vertices first .. first + count - 1 of `triangles`.
+void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t first, uint32_t count,
+                      std::vector<VertexGeometry>* out);
 
 // The parents of a level's new vertices, numbered as the refinement numbers them (refinement.h:
 // edge vertices, then face centres): the ends of the coarse half-edge each splits, or the
@@ -83,10 +105,12 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
 // Encoder: appends vertex `v` (its wedges' channels in `values`, `n` wedges) to the table
 // and codes it; `previous` is the wedge before it for a vertex without parents (or -1).
 void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,
-                        const Parents& p, const int32_t* values, uint32_t n);
+                        const Parents& p, const VertexGeometry& g, const int32_t* values, uint32_t n);
 // Decoder: the same; false on corrupt data (a count or value out of range).
 bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,
-                        const Parents& p, uint64_t maxWedges);
+                        const Parents& p, const VertexGeometry& g, uint64_t maxWedges);
+// Whether the stream's attributes use the geometric normal (an octahedral 3-vector).
+bool wantsNormals(const AttributeChannels& ac);
 // A vertex that owns no wedges (a copy merged into `target` at the last level).
 void addCopy(WedgeTable* t, uint32_t v, uint32_t target);
 
