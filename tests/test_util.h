@@ -23,6 +23,7 @@ inline const char* codeName(wavemesh::StatusCode code) {
     case wavemesh::StatusCode::kTruncated: return "kTruncated";
     case wavemesh::StatusCode::kCorrupt: return "kCorrupt";
     case wavemesh::StatusCode::kTrailingBytes: return "kTrailingBytes";
+    case wavemesh::StatusCode::kTooLarge: return "kTooLarge";
   }
   return "(unknown status code)";
 }

@@ -249,7 +249,7 @@ struct Failure {
 std::string statusText(const wavemesh::Status& s) {
   static const char* const kNames[] = {"ok",        "invalid argument", "bad header",
                                        "unsupported version", "truncated", "corrupt",
-                                       "trailing bytes"};
+                                       "trailing bytes",      "too large"};
   size_t code = static_cast<size_t>(s.code);
   std::string name = code < sizeof kNames / sizeof kNames[0] ? kNames[code] : "error";
   return s.message.empty() ? name : s.message;

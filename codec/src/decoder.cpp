@@ -47,6 +47,8 @@ struct StreamDecoder::State {
   size_t nextChunk = 0;  // offset of the next chunk to decode
   int levelsDecoded = 0;
   int maxLevels = -1;    // stop after this many levels (decode() of a coarse level); -1: all
+  uint32_t maxVertices = 1u << 24, maxTriangles = 1u << 25;  // DecodeOptions
+  Status tooLarge;       // set when the next level is beyond the limits (not a corrupt state)
   std::vector<uint32_t> triangles;
   Topology topology;  // of `triangles`: its twins (not after the last level; valence and
                       // vertexEdge not kept, see refineFaces)
@@ -82,6 +84,7 @@ struct StreamDecoder::State {
       wedges.channels = channels.channels;
     }
     while (wantsMore()) {
+      if (!withinLimits(levelsDecoded)) return tooLarge;
       const uint64_t bytes = header.levels[levelsDecoded].chunkBytes;
       if (size - nextChunk < bytes) break;
       Status s = decodeChunk(levelsDecoded, data + nextChunk, static_cast<size_t>(bytes));
@@ -90,6 +93,21 @@ struct StreamDecoder::State {
       ++levelsDecoded;
     }
     return Status::Ok();
+  }
+
+  // Whether level k is within the caller's limits (checked before its chunk is decoded);
+  // sets tooLarge if not.
+  bool withinLimits(int k) {
+    const LevelEntry& l = header.levels[k];
+    const bool last = k + 1 == levelCount();
+    const uint64_t vertices = std::max<uint64_t>({l.vertices, l.outputVertices, last ? header.fullVertices : 0});
+    const uint64_t triangles = last ? header.fullTriangles : l.triangles;
+    if (vertices <= maxVertices && triangles <= maxTriangles) return true;
+    tooLarge = Status::Error(StatusCode::kTooLarge,
+                             "level " + std::to_string(k) + " has " + std::to_string(vertices) + " vertices and " +
+                                 std::to_string(triangles) + " triangles; the limits are " + std::to_string(maxVertices) +
+                                 " and " + std::to_string(maxTriangles));
+    return false;
   }
 
   Status decodeChunk(int k, const uint8_t* data, size_t size) {
@@ -251,10 +269,15 @@ struct StreamDecoder::State {
 };
 
 StreamDecoder::StreamDecoder() : state_(new State) {}
+StreamDecoder::StreamDecoder(const DecodeOptions& options) : state_(new State) {
+  state_->maxVertices = options.max_vertices;
+  state_->maxTriangles = options.max_triangles;
+}
 StreamDecoder::~StreamDecoder() = default;
 
 Status StreamDecoder::feed(const uint8_t* data, size_t size) {
   if (!state_->error.ok()) return state_->error;
+  if (!state_->tooLarge.ok()) return state_->tooLarge;
   state_->buffer.insert(state_->buffer.end(), data, data + size);
   return state_->advance(state_->buffer.data(), state_->buffer.size());
 }
@@ -264,10 +287,20 @@ bool StreamDecoder::complete() const { return state_->haveHeader && state_->leve
 Status StreamDecoder::currentMesh(DecodedMesh* out) const { return state_->mesh(out); }
 
 Status decode(const uint8_t* data, size_t size, DecodedMesh* out, int level) {
+  DecodeOptions options;
+  options.level = level;
+  return decode(data, size, out, options);
+}
+
+Status decode(const uint8_t* data, size_t size, DecodedMesh* out, const DecodeOptions& options) {
   StreamDecoder::State state;
+  const int level = options.level;
   state.maxLevels = level < 0 || level >= static_cast<int>(kMaxLevels) ? -1 : level + 1;
+  state.maxVertices = options.max_vertices;
+  state.maxTriangles = options.max_triangles;
   Status s = state.advance(data, size);
   if (!s.ok()) return s;
+
   if (!state.haveHeader) return Status::Error(StatusCode::kTruncated, "stream ends inside its header");
   if (state.levelsDecoded == 0) return Status::Error(StatusCode::kTruncated, "stream ends inside its base mesh");
   if (state.levelsDecoded == state.levelCount() && state.nextChunk != size)

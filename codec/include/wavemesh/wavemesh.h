@@ -31,6 +31,7 @@ enum class StatusCode {
   kTruncated,           // the stream ends inside a chunk the call needed
   kCorrupt,             // the bytes contradict themselves (counts, indices, lengths)
   kTrailingBytes,       // bytes after the last level
+  kTooLarge,            // the levels asked for are larger than the caller's DecodeOptions allow
 };
 
 struct Status {
@@ -173,8 +174,24 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
 // whose chunks are complete; only a stream too short for its header is an error.
 Status readInfo(const uint8_t* data, size_t size, StreamInfo* info);
 
+// What a decoder accepts. The limits are checked against the counts in the stream's header
+// before anything is allocated for a level: a stream of a few bytes can legitimately
+// describe a huge regularly subdivided mesh, so its size alone bounds nothing.
+struct DecodeOptions {
+  // Level to decode (0 = base mesh; negative or beyond the last level: the full mesh).
+  int level = -1;
+  // The largest mesh the caller accepts: output vertices and triangles of the last level
+  // decoded (the defaults, 2^24 and 2^25, need about 1 GB at most: what a browser tab can
+  // afford). A larger level gives kTooLarge.
+  uint32_t max_vertices = 1u << 24;
+  uint32_t max_triangles = 1u << 25;
+};
+
+// Decodes `data` as `options` say (see decode below).
+Status decode(const uint8_t* data, size_t size, DecodedMesh* out, const DecodeOptions& options);
+
 // Decodes `data` up to level `level` (0 = base mesh; negative or beyond the last level: the
-// full mesh). A stream truncated inside a level decodes to its last complete level, unless
+// full mesh), with the default limits of DecodeOptions. A stream truncated inside a level decodes to its last complete level, unless
 // no level at all is complete (kTruncated). Only the full mesh is the lossless one: the
 // vertex merges and side triangles that restore non-manifold and degenerate parts apply to
 // the last level.
@@ -185,6 +202,9 @@ Status decode(const uint8_t* data, size_t size, DecodedMesh* out, int level = -1
 class StreamDecoder {
  public:
   StreamDecoder();
+  // `options.level` is ignored; a level beyond the limits is not decoded: feed returns
+  // kTooLarge from then on, and currentMesh keeps giving the last level within them.
+  explicit StreamDecoder(const DecodeOptions& options);
   ~StreamDecoder();
   StreamDecoder(const StreamDecoder&) = delete;
   StreamDecoder& operator=(const StreamDecoder&) = delete;
@@ -202,7 +222,7 @@ class StreamDecoder {
   Status currentMesh(DecodedMesh* out) const;
 
  private:
-  friend Status decode(const uint8_t* data, size_t size, DecodedMesh* out, int level);
+  friend Status decode(const uint8_t* data, size_t size, DecodedMesh* out, const DecodeOptions& options);
   struct State;
   std::unique_ptr<State> state_;
 };
