@@ -102,7 +102,7 @@ Status checkAttribute(const VertexAttribute& a, size_t vertexCount) {
                std::to_string(vertexCount) + " vertices)");
   const bool isFloat = a.component_type == kFloat32;
   switch (a.quantization) {
-    case Q::kExact: break;
+    case Q::kExact: break;  // bits ignored (0 in the stream)
     case Q::kGrid:
       if (!isFloat) return bad("grid quantization needs float components");
       if (a.bits < 1 || a.bits > 24) return bad("grid bits must be 1..24");
@@ -127,6 +127,7 @@ Status quantizeAttribute(const VertexAttribute& a, const std::vector<uint8_t>& u
   if (!s.ok()) return s;
   layout->desc = a;
   layout->desc.data.clear();
+  if (a.quantization == Q::kExact) layout->desc.bits = 0;
   layout->channels = channelCount(a);
   const int k = layout->channels;
   const size_t base = out->size();
@@ -213,7 +214,7 @@ void dequantizeAttribute(const AttributeLayout& layout, const int32_t* channels,
                          size_t offset, std::vector<uint8_t>* out) {
   const VertexAttribute& a = layout.desc;
   out->reserve(out->size() + count * a.components * a.componentSize());
-  const float maxq = static_cast<float>((uint32_t{1} << a.bits) - 1);
+  const float maxq = static_cast<float>((uint32_t{1} << (a.bits & 31)) - 1);  // bits <= 24 (checked)
   for (size_t i = 0; i < count; ++i) {
     const int32_t* q = channels + i * stride + offset;
     switch (a.quantization) {
@@ -330,6 +331,15 @@ bool parseAttributeLayouts(ByteReader* r, std::vector<AttributeLayout>* layouts,
       *why = s.message;
       return false;
     }
+    if (a.quantization == Q::kExact && a.bits != 0) {
+      *why = "an exact attribute with bits";
+      return false;
+    }
+    for (const AttributeLayout* o = layouts->data(); o != &l; ++o)
+      if (o->desc.id == a.id) {
+        *why = "two attributes with id " + std::to_string(a.id);
+        return false;
+      }
     if (a.quantization == Q::kGrid) {
       const float far = static_cast<float>((uint32_t{1} << a.bits) - 1);
       for (int c = 0; c < a.components; ++c)

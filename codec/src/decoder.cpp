@@ -62,6 +62,7 @@ struct StreamDecoder::State {
   WedgeModels wedgeModels;
   WedgeTable wedges;
   std::vector<uint32_t> owner;
+  size_t nextMerge = 0;  // side.mergeCopy[nextMerge..] are beyond `owner` yet
   std::vector<uint32_t> finalCorners, finalWedges;  // the last level's corners: vertex, wedge
 
   int levelCount() const { return haveHeader ? static_cast<int>(header.levels.size()) : 0; }
@@ -93,6 +94,17 @@ struct StreamDecoder::State {
       ++levelsDecoded;
     }
     return Status::Ok();
+  }
+
+  // The owners of vertices 0 .. n - 1: each its own, but the side data's copies, their
+  // merge targets. Grown level by level, so that nothing is allocated for vertices the
+  // stream has not paid for.
+  void extendOwners(uint32_t n) {
+    uint32_t v = static_cast<uint32_t>(owner.size());
+    owner.resize(std::max<size_t>(n, owner.size()));
+    for (; v < owner.size(); ++v) owner[v] = v;
+    for (; nextMerge < side.mergeCopy.size() && side.mergeCopy[nextMerge] < owner.size(); ++nextMerge)
+      owner[side.mergeCopy[nextMerge]] = side.mergeTarget[nextMerge];
   }
 
   // Whether level k is within the caller's limits (checked before its chunk is decoded);
@@ -139,9 +151,7 @@ struct StreamDecoder::State {
       const uint64_t outTriangles = uint64_t{last.triangles} + side.sideTriangles.size() / 3;
       if (outVertices > header.fullVertices || outTriangles != header.fullTriangles)
         return corrupt(0, "side data does not match the header's counts");
-      owner.resize(last.vertices);
-      for (uint32_t v = 0; v < last.vertices; ++v) owner[v] = v;
-      for (size_t i = 0; i < side.mergeCopy.size(); ++i) owner[side.mergeCopy[i]] = side.mergeTarget[i];
+      extendOwners(entry.vertices);
       std::vector<Parents> none(entry.vertices);
       return decodeWedges(k, attributeCoder, 0, none);
     }
@@ -149,7 +159,7 @@ struct StreamDecoder::State {
     const SubStream* geomSub = findSubStream(parts, kResiduals);
     if (!connSub || !geomSub) return corrupt(k, "missing refinement sub-stream");
     const uint32_t coarseVertices = static_cast<uint32_t>(positions.size() / 3);
-    if (entry.vertices > owner.size()) return corrupt(k, "more vertices than the last level has");
+    extendOwners(entry.vertices);
     const Topology& topo = topology;
     RefinedLevel refined;
     RefinementProgress progress;

@@ -472,9 +472,12 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   if (inputVertices > kMaxVertices || mesh.triangleCount() > kMaxTriangles)
     return Status::Error(StatusCode::kInvalidArgument, "the mesh is larger than the codec's limits");
   if (mesh.attributes.size() > 64) return Status::Error(StatusCode::kInvalidArgument, "more than 64 attributes");
-  for (const VertexAttribute& a : mesh.attributes) {
-    Status s = checkAttribute(a, inputVertices);
+  for (size_t k = 0; k < mesh.attributes.size(); ++k) {
+    Status s = checkAttribute(mesh.attributes[k], inputVertices);
     if (!s.ok()) return s;
+    for (size_t j = 0; j < k; ++j)
+      if (mesh.attributes[j].id == mesh.attributes[k].id)
+        return Status::Error(StatusCode::kInvalidArgument, "two attributes with id " + std::to_string(mesh.attributes[k].id));
   }
   // Buffers are freed as soon as they are dead: each encode call faults its peak heap back
   // in after glibc trimmed it, and on a virtual machine a fault costs microseconds.
@@ -511,6 +514,11 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   }
   const int C = channels.channels;
   const uint32_t vertexCount = welded.vertexCount;
+  for (const std::vector<uint32_t>& r : welded.reps)
+    if (r.size() > kMaxWedgesPerVertex)
+      return Status::Error(StatusCode::kInvalidArgument, "a vertex has " + std::to_string(r.size()) +
+                                                             " distinct attribute values; the stream allows " +
+                                                             std::to_string(kMaxWedgesPerVertex));
   const std::vector<uint32_t>& q = welded.q;
 
   ManifoldCut cut;

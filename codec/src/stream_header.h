@@ -24,7 +24,7 @@ struct StreamHeader {
   uint32_t fullTriangles = 0;
   std::vector<LevelEntry> levels;  // level 0 = base
   std::vector<AttributeLayout> attributes;
-  uint32_t streamId = 0;       // CRC-32C of all the chunks, checks included
+  uint32_t streamId = 0;       // CRC-32C of all the chunks without their checks (which depend on it)
 };
 
 constexpr size_t kCheckBytes = 4;  // the CRC-32C at the end of the header and of each chunk

@@ -443,7 +443,7 @@ bool decodeCornerWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannel
       const uint32_t n = t.count[corners[f + i]];
       if (n < 2 || !rc.decode(m.cornerPredicted[std::min<uint32_t>(n, 4) - 2])) continue;
       uint32_t other;
-      if (!m.cornerOther.decode(rc, &other) || other + 1 >= n) return false;
+      if (!m.cornerOther.decode(rc, &other) || other >= n - 1) return false;
       const uint32_t guess = out[i] - t.first[corners[f + i]];
       out[i] = t.first[corners[f + i]] + (other < guess ? other : other + 1);
     }
