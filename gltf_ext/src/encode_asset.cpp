@@ -28,7 +28,17 @@ class Encoder {
   // Returns whether any primitive was compressed.
   bool run() {
     bool any = false;
-    for (const std::vector<PrimitiveRef>& group : groupPrimitives(ws_.json())) {
+    const std::vector<std::vector<PrimitiveRef>> groups = groupPrimitives(ws_.json());
+    std::vector<double> weights;  // for options_.progress: the work of each group
+    double total = 0;
+    for (const std::vector<PrimitiveRef>& group : groups) {
+      const Json& p = primitiveJson(ws_.json(), group[0]);
+      weights.push_back(primitiveMode(p, group[0].pointer) >= kModeTriangles ? std::max(primitiveWeight(p), 1.0) : 0.0);
+      total += weights.back();
+    }
+    for (size_t g = 0; g < groups.size(); ++g) {
+      const std::vector<PrimitiveRef>& group = groups[g];
+      progressWeight_ = total > 0 ? weights[g] / total : 0.0;
       const PrimitiveRef& first = group[0];
       const int mode = primitiveMode(primitiveJson(ws_.json(), first), first.pointer);
       PrimitiveReport r;
@@ -53,12 +63,29 @@ class Encoder {
         if (k > 0 && r.action != "uncompressed" && mode >= kModeTriangles) copy.action = "same as " + first.pointer;
         report_->primitives.push_back(copy);
       }
+      progressDone_ += progressWeight_;
+      if (options_.progress) options_.progress(progressDone_);
     }
     sortByPrimitive(&report_->primitives);
     return any;
   }
 
  private:
+  // The count of the primitive's indices accessor, else of its POSITION accessor; 0 if unknown.
+  // (The work of a group; a triangle group counts at least 1 so that the fractions reach 1.)
+  double primitiveWeight(const Json& p) const {
+    const Json& accessors = arrayOrEmpty(ws_.json(), "accessors");
+    auto count = [&](const Json& index) {
+      if (!index.is_number_integer() || index.get<int64_t>() < 0 || index.get<uint64_t>() >= accessors.size()) return 0.0;
+      const Json& a = accessors[index.get<size_t>()];
+      return a.is_object() && a.contains("count") && a["count"].is_number() ? a["count"].get<double>() : 0.0;
+    };
+    if (p.contains("indices")) return count(p["indices"]);
+    if (p.contains("attributes") && p["attributes"].is_object() && p["attributes"].contains("POSITION"))
+      return count(p["attributes"]["POSITION"]);
+    return 0.0;
+  }
+
   void warn(const char* code, const std::string& pointer, const std::string& message) {
     report_->warnings.push_back(Issue{code, pointer, message});
   }
@@ -145,6 +172,8 @@ class Encoder {
     wavemesh::EncodeOptions eo;
     eo.position_bits = options_.position_bits;
     eo.weld = true;
+    if (options_.progress)
+      eo.progress = [this](double f) { options_.progress(progressDone_ + progressWeight_ * std::min(std::max(f, 0.0), 1.0)); };
     std::vector<uint8_t> stream;
     wavemesh::StreamInfo info;
     wavemesh::Status s = wavemesh::encode(mesh, eo, &stream, &info);
@@ -320,6 +349,8 @@ class Encoder {
   const EncodeOptions& options_;
   Report* report_;
   AccessorUses uses_;
+  double progressDone_ = 0;    // fraction of the work in the groups already done
+  double progressWeight_ = 0;  // fraction of the work in the current group
 };
 
 }  // namespace

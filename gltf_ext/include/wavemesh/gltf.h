@@ -27,6 +27,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -135,6 +136,9 @@ struct EncodeOptions {
   bool fallback = false;
   // Draco only: compression level 0..10 (speed = 10 - level).
   int draco_level = 7;
+  // Called now and then with the fraction done (0..1) of the triangle primitives, each
+  // weighted by its index (or, without indices, vertex) count; may be empty.
+  std::function<void(double)> progress;
 };
 
 // What happened to one primitive.
