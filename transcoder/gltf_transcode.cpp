@@ -32,7 +32,9 @@
 #include <string_view>
 #include <vector>
 
+#include "batch.h"
 #include "mesh_io.h"
+#include "progress.h"
 #include "wavemesh/gltf.h"
 #include "wavemesh/wavemesh.h"
 
@@ -68,6 +70,9 @@ constexpr const char* kUsage =
     "      Mesh bytes (every buffer view a primitive references) and decode times of IN (glTF\n"
     "      or mesh), per triangle primitive and for the whole asset, uncompressed, as Wavemesh\n"
     "      and as Draco cl7 and cl10, every attribute at the same quantization.\n"
+    "  gltf-transcode encode|decode IN... --out-dir DIR [--jobs N] [--format glb|gltf] [--json]\n"
+    "      Many files or folders at once (see gltf-transcode encode --out-dir D --help).\n"
+    "  encode and decode take --quiet: no progress line on the terminal.\n"
     "  gltf-transcode --help\n"
     "\n"
     "Exit status: 0 success, 1 failure, 2 usage error.\n";
@@ -101,6 +106,7 @@ struct Command {
   bool fallback = false;   // encode to glTF
   // encode to glTF, compare: attribute quantization (wavemesh::gltf::EncodeOptions)
   int normal_bits = 10, texcoord_bits = 12, color_bits = 8, generic_bits = 12;
+  bool quiet = false;      // encode, decode: no progress line
 };
 
 // What each verb accepts.
@@ -120,8 +126,8 @@ const std::vector<VerbSpec>& verbSpecs() {
   static const std::vector<VerbSpec> specs = {
       {"encode", Verb::kEncode, 2, {{"--position-bits", true}, {"--codec", true}, {"--fallback", false}, {"--normal-bits", true},
                                     {"--texcoord-bits", true}, {"--color-bits", true}, {"--generic-bits", true},
-                                    {"--exact-attributes", false}}},
-      {"decode", Verb::kDecode, 2, {{"--level", true}}},
+                                    {"--exact-attributes", false}, {"--quiet", false}}},
+      {"decode", Verb::kDecode, 2, {{"--level", true}, {"--quiet", false}}},
       {"info", Verb::kInfo, 1, {{"--json", false}}},
       {"compare", Verb::kCompare, 1, {{"--position-bits", true}, {"--json", false}, {"--normal-bits", true},
                                       {"--texcoord-bits", true}, {"--color-bits", true}, {"--generic-bits", true},
@@ -223,6 +229,7 @@ Command parseCommandLine(int argc, char** argv) {
     if (name == "--color-bits") cmd.color_bits = parseInteger(name, value, 0, 24);
     if (name == "--generic-bits") cmd.generic_bits = parseInteger(name, value, 0, 24);
     if (name == "--exact-attributes") cmd.normal_bits = cmd.texcoord_bits = cmd.color_bits = cmd.generic_bits = 0;
+    if (name == "--quiet") cmd.quiet = true;
     if (name == "--codec") {
       cmd.codec_given = true;
       if (value == "wavemesh") {
@@ -340,36 +347,7 @@ double bitsPerVertex(uint64_t bytes, uint64_t vertices) {
   return vertices ? 8.0 * static_cast<double>(bytes) / static_cast<double>(vertices) : 0.0;
 }
 
-// "\rencoding 42%" on stderr while a terminal is watching; cleared when done.
-class ProgressLine {
- public:
-  ProgressLine() : enabled_(::isatty(2) == 1) {}
-  ~ProgressLine() { clear(); }
-  std::function<void(double)> callback() {
-    if (!enabled_) return {};
-    return [this](double fraction) {
-      int percent = static_cast<int>(fraction * 100.0);
-      if (percent < 0) percent = 0;
-      if (percent > 100) percent = 100;
-      if (percent == last_) return;
-      last_ = percent;
-      std::fprintf(stderr, "\rencoding %d%%", percent);
-      std::fflush(stderr);
-      shown_ = true;
-    };
-  }
-  void clear() {
-    if (!shown_) return;
-    std::fprintf(stderr, "\r%*s\r", 16, "");
-    std::fflush(stderr);
-    shown_ = false;
-  }
-
- private:
-  bool enabled_;
-  bool shown_ = false;
-  int last_ = -1;
-};
+using transcode::ProgressLine;
 
 // ------------------------------------------------------------------------------------------
 // Verbs
@@ -385,19 +363,56 @@ void setAttributeBits(const Command& cmd, gltf::EncodeOptions* options) {
   options->generic_bits = cmd.generic_bits;
 }
 
-int runEncodeGltf(const Command& cmd) {
+// What encoding or decoding one glTF asset (or a mesh into one) did: the single-file verbs
+// print it, batch mode (batch.cpp) reports it.
+struct AssetRun {
+  gltf::Report report;
+  uint64_t input_bytes = 0;
+  std::vector<std::string> written;
+};
+
+// Writes the asset; in batch mode (`images` set), with its relative images copied beside it.
+std::vector<std::string> saveAssetFile(const std::string& path, gltf::Asset* asset, batch::ImageCopier* images,
+                                       std::vector<std::string>* warnings) {
+  if (!images) return saveAsset(path, *asset);
+  const batch::ImageCopier::Plan plan = images->prepare(asset, path);
+  if (!plan.warning.empty()) warnings->push_back(plan.warning);
+  const std::vector<std::string> written = saveAsset(path, *asset);
+  std::string error;
+  if (!images->commit(plan, &error)) {
+    for (const std::string& f : written) std::remove(f.c_str());
+    throw Failure{error};
+  }
+  return written;
+}
+
+// The encode of a glTF output: reads cmd.input, encodes, writes cmd.output. Throws Failure.
+AssetRun encodeGltfFile(const Command& cmd, const std::function<void(double)>& progress, batch::ImageCopier* images,
+                        std::vector<std::string>* warnings) {
+  AssetRun run;
   gltf::Asset asset = loadAsset(cmd.input);
-  const uint64_t inputBytes = fileBytes(isGltfPath(cmd.input) ? assetFiles(cmd.input, asset) : std::vector<std::string>{cmd.input});
+  run.input_bytes = fileBytes(isGltfPath(cmd.input) ? assetFiles(cmd.input, asset) : std::vector<std::string>{cmd.input});
   gltf::EncodeOptions options;
   options.codec = cmd.codec;
   options.position_bits = cmd.position_bits;
   options.fallback = cmd.fallback;
   setAttributeBits(cmd, &options);
-  gltf::Report report;
-  gltf::Status status = gltf::encodeAsset(&asset, options, &report);
+  options.progress = progress;
+  gltf::Status status = gltf::encodeAsset(&asset, options, &run.report);
   if (!status.ok()) throw Failure{"cannot encode " + cmd.input + ": " + status.error.text()};
+  run.written = saveAssetFile(cmd.output, &asset, images, warnings);
+  return run;
+}
+
+int runEncodeGltf(const Command& cmd) {
+  ProgressLine progressLine("encoding", !cmd.quiet);
+  std::vector<std::string> unused;
+  AssetRun run = encodeGltfFile(cmd, progressLine.callback(), nullptr, &unused);
+  progressLine.clear();
+  const gltf::Report& report = run.report;
+  const uint64_t inputBytes = run.input_bytes;
+  const std::vector<std::string>& written = run.written;
   printWarnings(report.warnings);
-  const std::vector<std::string> written = saveAsset(cmd.output, asset);
   size_t compressed = 0;
   for (const gltf::PrimitiveReport& r : report.primitives)
     compressed += r.action == "wavemesh" || r.action == "draco" || r.action.compare(0, 7, "same as") == 0;
@@ -423,7 +438,7 @@ int runEncode(const Command& cmd) {
   wavemesh::Mesh mesh = loadMesh(cmd.input);
   wavemesh::EncodeOptions options;
   options.position_bits = cmd.position_bits;
-  ProgressLine progress;
+  ProgressLine progress("encoding", !cmd.quiet);
   options.progress = progress.callback();
   std::vector<uint8_t> stream;
   wavemesh::StreamInfo info;
@@ -438,16 +453,25 @@ int runEncode(const Command& cmd) {
   return 0;
 }
 
-int runDecodeGltf(const Command& cmd) {
+// The decode of a glTF input: reads cmd.input, decodes, writes cmd.output. Throws Failure.
+AssetRun decodeGltfFile(const Command& cmd, batch::ImageCopier* images, std::vector<std::string>* warnings) {
   if (!isGltfPath(cmd.output)) throw Failure{cmd.output + ": a glTF asset decodes into a .gltf or .glb file"};
+  AssetRun run;
   gltf::Asset asset = loadAsset(cmd.input);
+  run.input_bytes = fileBytes(assetFiles(cmd.input, asset));
   gltf::DecodeOptions options;
   options.level = cmd.level;
-  gltf::Report report;
-  gltf::Status status = gltf::decodeAsset(&asset, options, &report);
+  gltf::Status status = gltf::decodeAsset(&asset, options, &run.report);
   if (!status.ok()) throw Failure{"cannot decode " + cmd.input + ": " + status.error.text()};
+  run.written = saveAssetFile(cmd.output, &asset, images, warnings);
+  return run;
+}
+
+int runDecodeGltf(const Command& cmd) {
+  std::vector<std::string> unused;
+  AssetRun run = decodeGltfFile(cmd, nullptr, &unused);
+  const gltf::Report& report = run.report;
   printWarnings(report.warnings);
-  const std::vector<std::string> written = saveAsset(cmd.output, asset);
   size_t decoded = 0;
   for (const gltf::PrimitiveReport& r : report.primitives) decoded += r.action != "uncompressed";
   std::printf("%s -> %s: %zu primitives, %zu decoded\n", cmd.input.c_str(), cmd.output.c_str(), report.primitives.size(), decoded);
@@ -705,6 +729,56 @@ int run(const Command& cmd) {
   return 1;
 }
 
+// ------------------------------------------------------------------------------------------
+// Batch mode (batch.cpp): every file goes through parseCommandLine and encodeGltfFile or
+// decodeGltfFile, as a single-file run of "VERB IN OUT OPTIONS..." would.
+
+Command parseArgs(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {kProgram};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  return parseCommandLine(static_cast<int>(argv.size()), argv.data());
+}
+
+batch::Hooks batchHooks() {
+  batch::Hooks hooks;
+  hooks.option_arity = [](const std::string& verb, const std::string& name) {
+    for (const VerbSpec& s : verbSpecs()) {
+      if (verb != s.name) continue;
+      for (const OptionSpec& o : s.options)
+        if (name == o.name) return o.takes_value ? 1 : 0;
+    }
+    return -1;
+  };
+  hooks.check = [](const std::vector<std::string>& args) {
+    try {
+      parseArgs(args);
+    } catch (const UsageError& e) {
+      return e.message;
+    }
+    return std::string();
+  };
+  hooks.process = [](const std::vector<std::string>& args, batch::ImageCopier* images) {
+    batch::FileResult r;
+    try {
+      const Command cmd = parseArgs(args);
+      AssetRun run = cmd.verb == Verb::kEncode ? encodeGltfFile(cmd, {}, images, &r.warnings) : decodeGltfFile(cmd, images, &r.warnings);
+      for (const gltf::Issue& w : run.report.warnings) r.warnings.push_back(w.text());
+      r.ok = true;
+      r.bytes_in = run.input_bytes;
+      r.bytes_out = fileBytes(run.written);
+      r.written = run.written;
+    } catch (const UsageError& e) {
+      r.error = e.message;
+    } catch (const Failure& e) {
+      r.error = e.message;
+    }
+    return r;
+  };
+  return hooks;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -716,6 +790,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 #endif
+  if (batch::isBatchCommand(argc, argv)) return batch::runBatch(argc, argv, batchHooks());
   Command cmd;
   try {
     cmd = parseCommandLine(argc, argv);
