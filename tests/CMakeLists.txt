@@ -13,7 +13,7 @@ if(NOT TARGET wavemesh_meshio)
   # Without the transcoder (WAVEMESH_BUILD_TOOLS=OFF) there is no mesh reader: leave out
   # the suites that need it.
   message(WARNING "wavemesh_meshio not built: the mesh_io, corpus and samples suites left out")
-  list(FILTER WAVEMESH_TEST_SOURCES EXCLUDE REGEX "/(mesh_io|corpus|samples|gltf_[a-z_]+)_test\\.cpp$")
+  list(FILTER WAVEMESH_TEST_SOURCES EXCLUDE REGEX "/(mesh_io|corpus|samples|batch|gltf_[a-z_]+)_test\\.cpp$")
 endif()
 
 add_executable(wavemesh_tests ${WAVEMESH_TEST_SOURCES})
@@ -34,6 +34,11 @@ endif()
 target_compile_definitions(wavemesh_tests PRIVATE
   WAVEMESH_CORPUS_DIR="${CMAKE_SOURCE_DIR}/../shared/corpus"
   WAVEMESH_SAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../samples")
+# batch_test.cpp runs the gltf-transcode program itself.
+if(TARGET gltf-transcode)
+  add_dependencies(wavemesh_tests gltf-transcode)
+  target_compile_definitions(wavemesh_tests PRIVATE WAVEMESH_TRANSCODE_PATH="$<TARGET_FILE:gltf-transcode>")
+endif()
 
 # Every test runs in its own process; a hang ends at TIMEOUT instead of blocking the run.
 gtest_discover_tests(wavemesh_tests
