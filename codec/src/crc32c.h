@@ -1,5 +1,5 @@
 // CRC-32C (Castagnoli polynomial 0x1EDC6F41, reflected 0x82F63B78, initial value and final
-// xor 0xFFFFFFFF), the check of every stream chunk (spec/bitstream.md 2.5). Table-driven,
+// xor 0xFFFFFFFF), the check of every stream chunk (spec/bitstream.md 2.6). Table-driven,
 // one byte at a time: the check costs well under 1 % of a decode.
 #pragma once
 

@@ -244,7 +244,7 @@ class Encoder {
     return true;
   }
 
-  // How the stream stores one glTF attribute (spec/EXT_wavemesh_compression, "Attributes"):
+  // How the stream stores one glTF attribute (spec/EXT_wavemesh_compression, "Quantization"):
   // integers exactly; float normals and tangents in octahedral coordinates, skin weights on
   // a grid that keeps their sum, everything else (morph target displacements included) on a
   // grid over its bounding box, at the options' bits for the semantic (0: exactly; morph
