@@ -14,7 +14,8 @@ export async function openPage(browser, url, { width = 960, height = 600 } = {})
   const page = await browser.newPage({ viewport: { width, height } });
   page.problems = [];
   page.on('pageerror', (e) => page.problems.push(`pageerror: ${e.message}`));
-  page.on('console', (m) => { if (m.type() === 'error') page.problems.push(`console: ${m.text()}`); });
+  page.on('console', (m) => { if (m.type() === 'error' && !/Failed to load resource/.test(m.text())) page.problems.push(`console: ${m.text()}`); });
+  page.on('response', (r) => { if (r.status() >= 400) page.problems.push(`HTTP ${r.status()}: ${r.url()}`); });
   await page.goto(url);
   await page.evaluate(() => window.wavemeshDemoReady);
   return page;
