@@ -304,6 +304,7 @@ export class WavemeshExtension {
       throw error;
     });
     stream.done.catch(() => {});  // reported through `first`, onError or whenComplete()
+    stream.first.catch(() => {});  // awaited in progressive mode only
     this._streams.set(base, stream);
     this._all.push(stream);
     return stream;
@@ -334,11 +335,13 @@ export class WavemeshExtension {
     const session = await this.client.open();
     try {
       let received = 0;
+      let decodedLevel = -1;
       for (let k = 0; k <= stop; k++) {
         const bytes = await this._viewBytes(e.bufferView, k === 0 ? 0 : ends[k - 1], ends[k]);
         received += bytes.length;
         const decoded = await session.feed(bytes);
         for (const mesh of decoded) {
+          decodedLevel = mesh.level;
           const final = mesh.level === stop;
           if (!this.options.progressive && !final) continue;
           const parts = this._levelOf(stream, primitive, e, mesh, last, where);
@@ -353,7 +356,7 @@ export class WavemeshExtension {
           if (mesh.level === 0 || (!this.options.progressive && final)) firstResolve();
           for (const m of stream.meshes) this.options.onLevel?.({ ...event, mesh: m });
         }
-        if (stream.level !== k)
+        if (decodedLevel !== k)
           throw new WavemeshError(StatusCode.CORRUPT, `${where}: level ${k} did not complete with the bytes the level index gives it`);
       }
     } finally {
