@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(cmake g++ make libgtest-dev libdraco-dev nlohmann-json3-dev)
+# emscripten builds the WebAssembly decoder of web/; chromium runs web/'s browser tests.
+packages=(cmake g++ make libgtest-dev libdraco-dev nlohmann-json3-dev emscripten chromium)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 # Node.js and npm (for the glTF validator) may come from elsewhere than Debian: only ask
@@ -30,3 +31,6 @@ tool="$build/transcoder/gltf-transcode"
 "$tool" encode samples/gltf/uv-sphere.gltf "$build/uv-sphere.glb"
 "$tool" info "$build/uv-sphere.glb"
 "$tool" compare samples/gltf/uv-sphere.gltf
+
+# web/: the WebAssembly decoder and the three.js plugin (npm packages pinned by its lockfile).
+(cd web && npm ci --no-audit --no-fund && npm run build)

@@ -167,7 +167,7 @@ export class WavemeshExtension {
     this.client = defaultClient(this.options.worker);
     this.bytesRequested = 0;
     this.requests = [];
-    this._streams = new Map();  // base geometry -> stream state
+    this._streams = new Map();  // primitive definition -> stream state
     this._all = [];
     this._plan = null;
   }
@@ -260,35 +260,42 @@ export class WavemeshExtension {
     const meshDef = json.meshes?.[meshIndex];
     if (!meshDef || !meshDef.primitives.some((p) => p.extensions?.[EXTENSION_NAME])) return null;
     const parser = this.parser;
-    // GLTFLoader builds the mesh as usual (materials, skins, morph targets, accessors of the
-    // attributes the stream does not hold); the stream then gives the real geometry.
+    // The streams start at once, while GLTFLoader builds the mesh as usual (materials, skins,
+    // morph targets, the accessors of the attributes the stream does not hold); each decoded
+    // level then becomes that mesh's geometry.
+    const streams = meshDef.primitives.map((p, i) => (p.extensions?.[EXTENSION_NAME] ? this._streamFor(p, meshIndex, i) : null));
     return parser.loadMesh(meshIndex).then(async (object) => {
       const meshes = object.isGroup ? object.children.filter((c) => parser.associations.get(c)?.primitives !== undefined) : [object];
-      const waits = [];
       for (const mesh of meshes) {
-        const primitiveIndex = parser.associations.get(mesh)?.primitives ?? 0;
-        const primitive = meshDef.primitives[primitiveIndex];
-        if (!primitive.extensions?.[EXTENSION_NAME]) continue;
-        const stream = this._streamFor(mesh.geometry, primitive, meshIndex, primitiveIndex);
+        const stream = streams[parser.associations.get(mesh)?.primitives ?? 0];
+        if (!stream) continue;
+        // The geometry GLTFLoader made is updated in place at every level, so that the
+        // clones GLTFLoader makes of a mesh used by several nodes follow too; its attributes
+        // as read from the accessors are kept aside.
+        const g = mesh.geometry;
+        if (!stream.bases.has(g)) {
+          stream.bases.set(g, {
+            attributes: { ...g.attributes },
+            morphAttributes: Object.fromEntries(Object.entries(g.morphAttributes).map(([k, v]) => [k, [...v]])),
+          });
+        }
         stream.meshes.add(mesh);
-        waits.push(this.options.progressive ? stream.first : stream.done);
       }
-      await Promise.all(waits);
+      for (const stream of streams) stream?.baseResolve();
+      await Promise.all(streams.filter(Boolean).map((s) => (this.options.progressive ? s.first : s.done)));
       return object;
+    }, (error) => {
+      for (const stream of streams) stream?.baseReject(error);
+      throw error;
     });
   }
 
-  _streamFor(base, primitive, meshIndex, primitiveIndex) {
-    let stream = this._streams.get(base);
+  _streamFor(primitive, meshIndex, primitiveIndex) {
+    let stream = this._streams.get(primitive);
     if (stream) return stream;
-    // The geometry GLTFLoader made is updated in place at every level, so that the clones
-    // GLTFLoader makes of a mesh used by several nodes follow too; its attributes as read
-    // from the accessors are kept aside.
-    stream = {
-      base, meshes: new Set(), level: -1,
-      attributes: { ...base.attributes },
-      morphAttributes: Object.fromEntries(Object.entries(base.morphAttributes).map(([k, v]) => [k, [...v]])),
-    };
+    stream = { bases: new Map(), meshes: new Set(), level: -1 };
+    stream.baseReady = new Promise((resolve, reject) => { stream.baseResolve = resolve; stream.baseReject = reject; });
+    stream.baseReady.catch(() => {});
     let firstResolve;
     let firstReject;
     stream.first = new Promise((resolve, reject) => { firstResolve = resolve; firstReject = reject; });
@@ -305,7 +312,7 @@ export class WavemeshExtension {
     });
     stream.done.catch(() => {});  // reported through `first`, onError or whenComplete()
     stream.first.catch(() => {});  // awaited in progressive mode only
-    this._streams.set(base, stream);
+    this._streams.set(primitive, stream);
     this._all.push(stream);
     return stream;
   }
@@ -344,14 +351,16 @@ export class WavemeshExtension {
           decodedLevel = mesh.level;
           const final = mesh.level === stop;
           if (!this.options.progressive && !final) continue;
-          const parts = this._levelOf(stream, primitive, e, mesh, last, where);
-          replaceGeometry(stream.base, parts);
+          await stream.baseReady;
+          for (const [geometry, base] of stream.bases) {
+            replaceGeometry(geometry, this._levelOf(base, e, mesh, last, where));
+            geometry.userData.wavemesh = { level: mesh.level, levelCount: levels.length };
+          }
           stream.level = mesh.level;
           const event = {
             meshIndex, primitiveIndex, level: mesh.level, levelCount: levels.length, stopLevel: stop, final,
             vertices: mesh.vertexCount, triangles: mesh.triangleCount, bytesReceived: received, streamBytes: sum,
           };
-          stream.base.userData.wavemesh = { ...event };
           for (const m of stream.meshes) m.userData.wavemesh = { ...event };
           if (mesh.level === 0 || (!this.options.progressive && final)) firstResolve();
           for (const m of stream.meshes) this.options.onLevel?.({ ...event, mesh: m });
@@ -368,7 +377,7 @@ export class WavemeshExtension {
   // The attributes of one decoded level: the stream's positions, indices and attributes,
   // and the other attributes (and morph targets) GLTFLoader read from the accessors, cut to
   // the level's vertices (the first vertices of the full level).
-  _levelOf(stream, primitive, e, mesh, last, where) {
+  _levelOf(base, e, mesh, last, where) {
     const n = mesh.vertexCount;
     const full = mesh.level === last;
     const attributes = { position: new BufferAttribute(mesh.positions, 3) };
@@ -387,14 +396,14 @@ export class WavemeshExtension {
       attributes[threeName(semantic)] = fromStream(semantic, id, 'attributes');
       streamNames.add(threeName(semantic));
     }
-    for (const [name, attribute] of Object.entries(stream.attributes)) {
+    for (const [name, attribute] of Object.entries(base.attributes)) {
       if (streamNames.has(name)) continue;
       if (attribute.count < n || (full && attribute.count !== n))
         throw new WavemeshError(StatusCode.CORRUPT, `${where}: the accessor of '${name}' has ${attribute.count} elements, level ${mesh.level} has ${n} vertices`);
       attributes[name] = full ? attribute : prefix(attribute, n);
     }
     const morphAttributes = {};
-    for (const [name, list] of Object.entries(stream.morphAttributes))
+    for (const [name, list] of Object.entries(base.morphAttributes))
       morphAttributes[name] = list.map((a) => (full ? a : prefix(a, n)));
     (e.targets ?? []).forEach((target, t) => {
       for (const [semantic, id] of Object.entries(target ?? {})) {
