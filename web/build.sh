@@ -18,7 +18,7 @@ defines=()
 [ "${WAVEMESH_HAS_ATTRIBUTES:-0}" = 1 ] && defines+=(-DWAVEMESH_HAS_ATTRIBUTES=1)
 
 mkdir -p build/obj dist
-flags=(-O3 -std=c++17 -fno-exceptions -fno-rtti -DNDEBUG -I "$root/codec/include" -I "$root/codec/src")
+flags=(-O3 -flto -std=c++17 -fno-exceptions -fno-rtti -DNDEBUG -I "$root/codec/include" -I "$root/codec/src")
 objects=()
 # The decoder and what it links: everything in codec/src but the encoder side (simplifier,
 # encoder, manifold cut, quantization of input meshes) is pulled in by the linker only if
@@ -32,7 +32,7 @@ for src in "$root"/codec/src/*.cpp src/wasm_api.cpp; do
   fi
 done
 
-em++ -O3 -fno-exceptions "${objects[@]}" -o dist/wavemesh_decoder.mjs \
+em++ -O3 -flto -fno-exceptions "${objects[@]}" -o dist/wavemesh_decoder.mjs \
   -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createWavemeshModule \
   -sENVIRONMENT=web,worker -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2gb \
   -sFILESYSTEM=0 -sDISABLE_EXCEPTION_CATCHING=1 -sABORTING_MALLOC=1 \
