@@ -15,16 +15,17 @@ export NODE_PATH=${NODE_PATH:+$NODE_PATH:}/usr/share/nodejs
 command -v em++ >/dev/null || { echo "build.sh: em++ not found (apt-get install emscripten)" >&2; exit 1; }
 
 defines=()
-[ "${WAVEMESH_HAS_ATTRIBUTES:-0}" = 1 ] && defines+=(-DWAVEMESH_HAS_ATTRIBUTES=1)
+objdir=build/obj
+if [ "${WAVEMESH_HAS_ATTRIBUTES:-0}" = 1 ]; then defines+=(-DWAVEMESH_HAS_ATTRIBUTES=1); objdir=build/obj-attributes; fi
 
-mkdir -p build/obj dist
+mkdir -p "$objdir" dist
 flags=(-O3 -flto -std=c++17 -fno-exceptions -fno-rtti -DNDEBUG -I "$root/codec/include" -I "$root/codec/src")
 objects=()
 # The decoder and what it links: everything in codec/src but the encoder side (simplifier,
 # encoder, manifold cut, quantization of input meshes) is pulled in by the linker only if
 # referenced; compiling all of them keeps the list in step with codec/src.
 for src in "$root"/codec/src/*.cpp src/wasm_api.cpp; do
-  obj=build/obj/$(basename "${src%.cpp}").o
+  obj=$objdir/$(basename "${src%.cpp}").o
   objects+=("$obj")
   if [ ! -f "$obj" ] || [ "$src" -nt "$obj" ] || [ "$0" -nt "$obj" ] || [ -n "$(find "$root/codec/include" "$root/codec/src" -name '*.h' -newer "$obj" -print -quit)" ]; then
     echo "em++ $src"
