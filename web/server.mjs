@@ -106,7 +106,9 @@ export async function startServer({ port = 8080, host = '127.0.0.1', assets = jo
           await fh.read(buf, 0, n, at);
           at += n;
           if (!res.write(buf)) await new Promise((r) => res.once('drain', r));
-          if (rate > 0 && at < end) await new Promise((r) => setTimeout(r, (1000 * n) / rate));
+          // Every piece takes its time on the line, the last one too: a request of n bytes
+          // lasts n / rate seconds.
+          if (rate > 0) await new Promise((r) => setTimeout(r, (1000 * n) / rate));
         }
       } finally {
         await fh.close();

@@ -152,7 +152,7 @@ describe('in the browser', { skip, timeout: 15 * 60 * 1000 }, () => {
           const full = decoded(last);
           const fp = full.json.meshes[r.mesh].primitives[r.primitive];
           const identity = Object.entries(p.attributes).every(([s, a]) => {
-            if (s === 'POSITION') return true;
+            if (s in e.attributes) return true;  // from the stream: per level, no mapping
             const coarse = accessorValues(gltf, a);
             const whole = accessorValues(full, fp.attributes[s]);
             return coarse.every((v, i) => v === whole[i]);
@@ -161,7 +161,7 @@ describe('in the browser', { skip, timeout: 15 * 60 * 1000 }, () => {
         }
         for (const [semantic, accessor] of Object.entries(p.attributes)) {
           const name3 = threeName(semantic);
-          if (!reference && semantic !== 'POSITION') {
+          if (!reference && !(semantic in e.attributes)) {
             const fp = decoded(last).json.meshes[r.mesh].primitives[r.primitive];
             const whole = accessorValues(decoded(last), fp.attributes[semantic]);
             const n = r.vertices * (whole.length / e.levels[last].vertices);
@@ -176,7 +176,7 @@ describe('in the browser', { skip, timeout: 15 * 60 * 1000 }, () => {
         sameValues(unpack(g.index), Uint32Array.from(accessorValues(gltf, p.indices)), `${what} indices`);
         (p.targets ?? []).forEach((target, t) => {
           for (const [semantic, accessor] of Object.entries(target)) {
-            if (!reference) continue;
+            if (!reference && !(semantic in (e.targets?.[t] ?? {}))) continue;
             const list = g.morph[{ POSITION: 'position', NORMAL: 'normal', COLOR_0: 'color' }[semantic]];
             if (!list) continue;  // GLTFLoader loads POSITION, NORMAL and COLOR_0 targets only
             sameValues(unpack(list[t]), accessorValues(gltf, accessor), `${what} target ${t} ${semantic}`);
