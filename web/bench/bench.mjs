@@ -2,7 +2,7 @@
 // Decoding in WebAssembly: this package against draco3d's WASM decoder (npm), on the same
 // meshes at the same quantization, in Node.
 //
-//   node bench/bench.mjs [--runs N] [--rate BYTES_PER_S] [--bits B] [MESH ...]
+//   node bench/bench.mjs [--runs N] [--rate BYTES_PER_S] [--bits B] [MESH ...] [ASSET.gltf|.glb ...]
 //
 // Each mesh (.obj/.off/.ply/.stl; default: a set from ../shared/corpus/classic) is encoded
 // with the native `gltf-transcode encode IN OUT.wmz --position-bits B` and, from the mesh
@@ -12,6 +12,10 @@
 // over a connection throttled to --rate (server.mjs on 127.0.0.1): the time to the first
 // level and to the complete mesh with Wavemesh (levels fetched by ranges and fed to the
 // incremental decoder), and to the complete mesh with Draco (one fetch, one decode).
+// glTF assets (default: a set from ../shared/corpus/gltf) are encoded with
+// `gltf-transcode encode IN OUT.glb`; every primitive's stream is decoded, and Draco gets
+// each decoded primitive (positions and triangles, as the stream holds) the same way; the
+// row is the sum over the asset's primitives.
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, join, resolve } from 'node:path';
@@ -20,7 +24,8 @@ import { fileURLToPath } from 'node:url';
 
 import draco3d from 'draco3d';
 import { createModule } from '../index.js';
-import { runTranscoder } from '../demo/prepare.mjs';
+import { corpus, runTranscoder } from '../demo/prepare.mjs';
+import { readGltf } from '../test/gltf-read.mjs';
 import { startServer } from '../server.mjs';
 import { fetchRange } from '../three/index.js';
 
@@ -33,17 +38,22 @@ const option = (name, fallback) => {
   args.splice(i, 2);
   return v;
 };
-const runs = Number(option('--runs', 7));
+const runs = Number(option('--runs', 11));
 const rate = Number(option('--rate', 262144));
 const bits = Number(option('--bits', 14));
 const classic = resolve(repo, '..', 'shared', 'corpus', 'classic');
-const meshes = args.length ? args : ['bunny-34834.off', 'horse-48485.ply', 'fandisk-7229.off', 'venus-original-50002.off', 'igea-8268.off',
+const isGltf = (p) => /\.(gltf|glb)$/i.test(p);
+const gltfAssets = args.length ? args.filter(isGltf) : ['Duck/Duck.glb', 'Avocado/Avocado.gltf', 'CesiumMan/CesiumMan.glb', 'Fox/Fox.gltf',
+  '2CylinderEngine/2CylinderEngine.glb', 'BoomBoxWithAxes/BoomBoxWithAxes.gltf', 'SheenChair/SheenChair.gltf', 'ToyCar/ToyCar.gltf',
+  'Lantern/Lantern.gltf', 'CesiumMilkTruck/CesiumMilkTruck.gltf', 'NormalTangentMirrorTest/NormalTangentMirrorTest.glb'].map((f) => join(corpus, f));
+const meshes = args.length ? args.filter((p) => !isGltf(p)) : ['bunny-34834.off', 'horse-48485.ply', 'fandisk-7229.off', 'venus-original-50002.off', 'igea-8268.off',
   'dino.off', 'camel.off', 'elephant.obj'].map((f) => join(classic, f));
 
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 function time(fn) {
   const t = [];
-  let out;
+  let out = fn();  // warm-up
+  fn();
   for (let r = 0; r < runs; r++) {
     const s = performance.now();
     out = fn();
@@ -104,6 +114,7 @@ const server = await startServer({ port: 0, assets: dir });
 const wasm = await createModule();
 await (await fetch(`${server.url}/__log`)).text();  // the first fetch of a process sets up its HTTP client
 const rows = [];
+const gltfRows = [];
 try {
   for (const path of meshes) {
     const name = basename(path).replace(/\.[^.]+$/, '');
@@ -148,12 +159,47 @@ try {
       + `draco cl7 ${r.d7Ms.toFixed(2)} cl10 ${r.d10Ms.toFixed(2)} ratio wm/cl7 ${(r.wmMs / r.d7Ms).toFixed(2)} wm/cl10 ${(r.wmMs / r.d10Ms).toFixed(2)} | `
       + `@${(rate / 1024).toFixed(0)} KB/s first level ${r.first.toFixed(0)} ms (${r.level0} B), complete ${r.complete.toFixed(0)} ms; draco complete ${r.dracoComplete.toFixed(0)} ms`);
   }
+  for (const path of gltfAssets) {
+    const name = basename(path).replace(/\.[^.]+$/, '');
+    runTranscoder(['encode', path, join(dir, `${name}.glb`), '--position-bits', String(bits)]);
+    const gltf = readGltf(join(dir, `${name}.glb`));
+    const streams = [];
+    for (const m of gltf.json.meshes ?? []) {
+      for (const p of m.primitives) {
+        const e = p.extensions?.EXT_wavemesh_compression;
+        if (!e) continue;
+        const v = gltf.json.bufferViews[e.bufferView];
+        const b = gltf.buffers[v.buffer];
+        streams.push(new Uint8Array(b.buffer, b.byteOffset + (v.byteOffset ?? 0), v.byteLength).slice());
+      }
+    }
+    const decoded = streams.map((st) => wasm.decode(st));
+    const d7 = decoded.map((d) => dracoEncode(d.positions, d.indices, 3));
+    const d10 = decoded.map((d) => dracoEncode(d.positions, d.indices, 0));
+    const sum = (xs) => xs.reduce((a, b) => a + b, 0);
+    const wm = time(() => streams.map((st) => wasm.decode(st)));
+    const t7 = time(() => d7.map(dracoDecode));
+    const t10 = time(() => d10.map(dracoDecode));
+    const r = {
+      name, gltf: true, primitives: streams.length, vertices: sum(decoded.map((d) => d.vertexCount)),
+      bytes: sum(streams.map((x) => x.length)), draco7: sum(d7.map((x) => x.length)), draco10: sum(d10.map((x) => x.length)),
+      wmMs: wm.ms, d7Ms: t7.ms, d10Ms: t10.ms,
+    };
+    gltfRows.push(r);
+    console.log(`${name.padEnd(24)} ${String(r.vertices).padStart(7)} v ${String(r.primitives).padStart(3)} prims  | bytes wm ${String(r.bytes).padStart(7)} `
+      + `draco cl7 ${String(r.draco7).padStart(7)} cl10 ${String(r.draco10).padStart(7)} (${(r.bytes / r.draco10).toFixed(3)}) | decode ms wm ${r.wmMs.toFixed(2)} `
+      + `draco cl7 ${r.d7Ms.toFixed(2)} cl10 ${r.d10Ms.toFixed(2)} ratio wm/cl7 ${(r.wmMs / r.d7Ms).toFixed(2)} wm/cl10 ${(r.wmMs / r.d10Ms).toFixed(2)}`);
+  }
 } finally {
   await server.close();
   rmSync(dir, { recursive: true, force: true });
 }
-const geo = (f) => Math.exp(rows.reduce((s, r) => s + Math.log(f(r)), 0) / rows.length);
-console.log(`geomean over ${rows.length} meshes (${bits} bits, median of ${runs} runs): decode time wm/draco-cl7 ${geo((r) => r.wmMs / r.d7Ms).toFixed(3)}, `
+const geo = (f, list = rows) => Math.exp(list.reduce((s, r) => s + Math.log(f(r)), 0) / list.length);
+if (gltfRows.length) {
+  console.log(`geomean over ${gltfRows.length} glTF assets: decode time wm/draco-cl7 ${geo((r) => r.wmMs / r.d7Ms, gltfRows).toFixed(3)}, `
+    + `wm/draco-cl10 ${geo((r) => r.wmMs / r.d10Ms, gltfRows).toFixed(3)}; size wm/draco-cl10 ${geo((r) => r.bytes / r.draco10, gltfRows).toFixed(3)}`);
+}
+if (rows.length) console.log(`geomean over ${rows.length} meshes (${bits} bits, median of ${runs} runs): decode time wm/draco-cl7 ${geo((r) => r.wmMs / r.d7Ms).toFixed(3)}, `
   + `wm/draco-cl10 ${geo((r) => r.wmMs / r.d10Ms).toFixed(3)}; size wm/draco-cl10 ${geo((r) => r.bytes / r.draco10).toFixed(3)}; `
   + `@${(rate / 1024).toFixed(0)} KB/s first level / complete ${geo((r) => r.first / r.complete).toFixed(3)}, wm complete / draco complete ${geo((r) => r.complete / r.dracoComplete).toFixed(3)}`);
-if (process.env.BENCH_JSON) writeFileSync(process.env.BENCH_JSON, JSON.stringify({ bits, runs, rate, rows }, null, 2));
+if (process.env.BENCH_JSON) writeFileSync(process.env.BENCH_JSON, JSON.stringify({ bits, runs, rate, rows, gltfRows }, null, 2));
