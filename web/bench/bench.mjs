@@ -15,7 +15,9 @@
 // glTF assets (default: a set from ../shared/corpus/gltf) are encoded with
 // `gltf-transcode encode IN OUT.glb`; every primitive's stream is decoded, and Draco gets
 // each decoded primitive (positions and triangles, as the stream holds) the same way; the
-// row is the sum over the asset's primitives.
+// row is the sum over the asset's primitives. Draco's encoder merges vertices of equal
+// position (a positions-only stream has no seams to keep), so its mesh can have fewer
+// vertices: the row shows both counts, and only where they agree are sizes like for like.
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, join, resolve } from 'node:path';
@@ -135,10 +137,14 @@ try {
     const t0 = performance.now();
     const decoder = wasm.createStreamDecoder();
     let first = null;
-    let at = 0;
-    for (const l of info.levels) {
-      const levels = decoder.feed(await fetchRange(url, at, at + l.bytes));
-      at += l.bytes;
+    // As the plugin does: level k + 1 is requested while level k is decoded.
+    const starts = info.levels.map((_, k) => info.levels.slice(0, k).reduce((a, l) => a + l.bytes, 0));
+    const range = (k) => fetchRange(url, starts[k], starts[k] + info.levels[k].bytes);
+    let next = range(0);
+    for (let k = 0; k < info.levels.length; k++) {
+      const bytes = await next;
+      if (k + 1 < info.levels.length) next = range(k + 1);
+      const levels = decoder.feed(bytes);
       if (first === null && levels.length) first = performance.now() - t0;
     }
     decoder.finish();
@@ -183,10 +189,10 @@ try {
     const r = {
       name, gltf: true, primitives: streams.length, vertices: sum(decoded.map((d) => d.vertexCount)),
       bytes: sum(streams.map((x) => x.length)), draco7: sum(d7.map((x) => x.length)), draco10: sum(d10.map((x) => x.length)),
-      wmMs: wm.ms, d7Ms: t7.ms, d10Ms: t10.ms,
+      wmMs: wm.ms, d7Ms: t7.ms, d10Ms: t10.ms, dracoVertices: sum(t10.out.map((d) => d.positions.length / 3)),
     };
     gltfRows.push(r);
-    console.log(`${name.padEnd(24)} ${String(r.vertices).padStart(7)} v ${String(r.primitives).padStart(3)} prims  | bytes wm ${String(r.bytes).padStart(7)} `
+    console.log(`${name.padEnd(24)} ${String(r.vertices).padStart(7)} v (Draco ${r.dracoVertices}) ${String(r.primitives).padStart(3)} prims | bytes wm ${String(r.bytes).padStart(7)} `
       + `draco cl7 ${String(r.draco7).padStart(7)} cl10 ${String(r.draco10).padStart(7)} (${(r.bytes / r.draco10).toFixed(3)}) | decode ms wm ${r.wmMs.toFixed(2)} `
       + `draco cl7 ${r.d7Ms.toFixed(2)} cl10 ${r.d10Ms.toFixed(2)} ratio wm/cl7 ${(r.wmMs / r.d7Ms).toFixed(2)} wm/cl10 ${(r.wmMs / r.d10Ms).toFixed(2)}`);
   }

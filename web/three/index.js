@@ -343,8 +343,16 @@ export class WavemeshExtension {
     try {
       let received = 0;
       let decodedLevel = -1;
+      // Level k + 1 is requested while level k is decoded (never beyond the stop level).
+      const range = (k) => {
+        const p = this._viewBytes(e.bufferView, k === 0 ? 0 : ends[k - 1], ends[k]);
+        p.catch(() => {});  // awaited in turn below
+        return p;
+      };
+      let next = range(0);
       for (let k = 0; k <= stop; k++) {
-        const bytes = await this._viewBytes(e.bufferView, k === 0 ? 0 : ends[k - 1], ends[k]);
+        const bytes = await next;
+        if (k < stop) next = range(k + 1);
         received += bytes.length;
         const decoded = await session.feed(bytes);
         for (const mesh of decoded) {
