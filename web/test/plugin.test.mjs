@@ -120,6 +120,8 @@ describe('plugin in Node', () => {
   test('a level index that does not match the buffer view is a clear error', async () => {
     const data = withJson(glb, (json) => { json.meshes[0].primitives[0].extensions.EXT_wavemesh_compression.levels[0].byteLength += 1; });
     await assert.rejects(parse(data), /the byte lengths add up to \d+, the buffer view has \d+/);
+    const counts = withJson(glb, (json) => { json.meshes[0].primitives[0].extensions.EXT_wavemesh_compression.levels[0].triangles += 1; });
+    await assert.rejects(parse(counts), /levels does not match the stream: level 0 of \d+ has \d+ vertices/);
     const noLevels = withJson(glb, (json) => { delete json.meshes[0].primitives[0].extensions.EXT_wavemesh_compression.levels; });
     await assert.rejects(parse(noLevels), /levels must be a non-empty array/);
   });

@@ -357,6 +357,11 @@ export class WavemeshExtension {
         const decoded = await session.feed(bytes);
         for (const mesh of decoded) {
           decodedLevel = mesh.level;
+          const entry = levels[mesh.level];
+          if (mesh.levelCount !== levels.length || !entry || entry.vertices !== mesh.vertexCount || entry.triangles !== mesh.triangleCount)
+            throw new WavemeshError(StatusCode.CORRUPT, `${where}.levels does not match the stream: level ${mesh.level} of ${mesh.levelCount} `
+              + `has ${mesh.vertexCount} vertices and ${mesh.triangleCount} triangles, the index says ${levels.length} levels`
+              + (entry ? `, ${entry.vertices} vertices and ${entry.triangles} triangles` : ''));
           const final = mesh.level === stop;
           if (!this.options.progressive && !final) continue;
           await stream.baseReady;
