@@ -13,6 +13,14 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { LocalDecoderClient, WavemeshExtension, WavemeshError } from '../three/index.js';
 import { runTranscoder } from '../demo/prepare.mjs';
 
+// GLTFLoader's FileLoader (data URIs) reports progress with ProgressEvent, which Node lacks.
+globalThis.ProgressEvent ??= class ProgressEvent extends Event {
+  constructor(type, init = {}) {
+    super(type);
+    Object.assign(this, { lengthComputable: false, loaded: 0, total: 0, ...init });
+  }
+};
+
 const repo = resolve(fileURLToPath(new URL('../..', import.meta.url)));
 let dir;
 let glb;
@@ -87,6 +95,20 @@ describe('plugin in Node', () => {
     assert.deepEqual(Array.from(g.attributes.normal.array), Array.from(ref.geometry.attributes.normal.array));
     assert.ok(levels.length > 1 && levels.every((l, i) => l === i), `levels shown: ${levels}`);
     assert.ok(g.boundingSphere.radius > 0);
+  });
+
+  test('a .gltf whose buffer is a data URI', async () => {
+    const jsonLength = glb.readUInt32LE(12);
+    const json = JSON.parse(glb.subarray(20, 20 + jsonLength).toString('utf8'));
+    const at = 20 + jsonLength;
+    const bin = glb.subarray(at + 8, at + 8 + glb.readUInt32LE(at));
+    json.buffers[0].uri = `data:application/octet-stream;base64,${bin.toString('base64')}`;
+    const levels = [];
+    const { mesh } = await parse(JSON.stringify(json), { onLevel: (e) => levels.push(e.level) });
+    const { mesh: fromGlb } = await parse(glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.length));
+    assert.ok(levels.length > 1);
+    assert.deepEqual(Array.from(mesh.geometry.index.array), Array.from(fromGlb.geometry.index.array));
+    assert.deepEqual(Array.from(mesh.geometry.attributes.uv.array), Array.from(fromGlb.geometry.attributes.uv.array));
   });
 
   test('maxLevel stops early and non-progressive mode shows the final level only', async () => {
