@@ -4,7 +4,6 @@
 #   dist/wavemesh_decoder.wasm  the decoder
 # The JS API (src/decoder.js) hands the .wasm bytes to the loader itself (read from disk in
 # Node, fetched in a browser), so the loader never fetches a file path.
-# WAVEMESH_HAS_ATTRIBUTES=1 exports DecodedMesh::attributes (stream version 7).
 set -euo pipefail
 cd "$(dirname "$0")"
 root=..
@@ -16,7 +15,6 @@ command -v em++ >/dev/null || { echo "build.sh: em++ not found (apt-get install 
 
 defines=()
 objdir=build/obj
-if [ "${WAVEMESH_HAS_ATTRIBUTES:-0}" = 1 ]; then defines+=(-DWAVEMESH_HAS_ATTRIBUTES=1); objdir=build/obj-attributes; fi
 
 mkdir -p "$objdir" dist
 flags=(-O3 -flto -std=c++17 -fno-exceptions -fno-rtti -DNDEBUG -I "$root/codec/include" -I "$root/codec/src")

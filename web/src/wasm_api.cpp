@@ -8,9 +8,8 @@
 //   WmInfo     the level table of a stream: wm_read_info
 //   WmDecoder  an incremental decoder that reports every level it completes, one by one
 //
-// Vertex attributes (stream version 7) are exported by wm_mesh_attribute_*; they read
-// DecodedMesh::attributes only when the build defines WAVEMESH_HAS_ATTRIBUTES, and report
-// no attributes otherwise.
+// Vertex attributes (stream version 7) are exported by wm_mesh_attribute_*, from the decoded
+// mesh's Mesh::attributes.
 #include <wavemesh/wavemesh.h>
 
 #include <cstdint>
@@ -49,11 +48,10 @@ struct WmDecoder {
 
 int32_t code(const wavemesh::Status& s) { return static_cast<int32_t>(s.code); }
 
-// The attribute export. Off until DecodedMesh has `attributes` (stream version 7).
-#ifdef WAVEMESH_HAS_ATTRIBUTES
-uint32_t attributeCount(const WmMesh* m) { return static_cast<uint32_t>(m->mesh.attributes.size()); }
+// The attribute export: every attribute of the decoded mesh (Mesh::attributes).
+uint32_t attributeCount(const WmMesh* m) { return static_cast<uint32_t>(m->mesh.mesh.attributes.size()); }
 const wavemesh::DecodedAttribute* attribute(const WmMesh* m, uint32_t i) {
-  return i < m->mesh.attributes.size() ? &m->mesh.attributes[i] : nullptr;
+  return i < m->mesh.mesh.attributes.size() ? &m->mesh.mesh.attributes[i] : nullptr;
 }
 uint32_t attributeId(const WmMesh* m, uint32_t i) { auto* a = attribute(m, i); return a ? a->id : 0; }
 uint32_t attributeComponentType(const WmMesh* m, uint32_t i) { auto* a = attribute(m, i); return a ? a->component_type : 0; }
@@ -64,15 +62,6 @@ uint32_t attributeByteLength(const WmMesh* m, uint32_t i) {
   auto* a = attribute(m, i);
   return a ? static_cast<uint32_t>(a->data.size()) : 0;
 }
-#else
-uint32_t attributeCount(const WmMesh*) { return 0; }
-uint32_t attributeId(const WmMesh*, uint32_t) { return 0; }
-uint32_t attributeComponentType(const WmMesh*, uint32_t) { return 0; }
-uint32_t attributeComponents(const WmMesh*, uint32_t) { return 0; }
-uint32_t attributeNormalized(const WmMesh*, uint32_t) { return 0; }
-const uint8_t* attributeData(const WmMesh*, uint32_t) { return nullptr; }
-uint32_t attributeByteLength(const WmMesh*, uint32_t) { return 0; }
-#endif
 
 // Feeds the decoder up to the end of every level whose chunk is now complete, snapshotting
 // each level, then (once the last level is in) whatever follows it, so that trailing bytes

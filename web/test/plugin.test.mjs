@@ -122,8 +122,10 @@ describe('plugin in Node', () => {
 
   test('semantics the extension maps to stream attributes come from the stream (version 7), others from accessors', async () => {
     const data = withJson(glb, (json) => {
+      // The test decoder below replaces the stream's attributes with its own (ids 1 and 5):
+      // the extension maps NORMAL to it and leaves TEXCOORD_0 to its accessor.
       const e = json.meshes[0].primitives[0].extensions.EXT_wavemesh_compression;
-      e.attributes.NORMAL = 1;
+      e.attributes = { POSITION: 0, NORMAL: 1 };
       e.targets = [{ POSITION: 5 }];
     });
     const { mesh } = await parse(data, { worker: new WithAttributes() });

@@ -369,6 +369,9 @@ export class WavemeshExtension {
             replaceGeometry(geometry, this._levelOf(base, e, mesh, last, where));
             geometry.userData.wavemesh = { level: mesh.level, levelCount: levels.length };
           }
+          // As GLTFLoader does for the geometry it builds: skin weights summing to 1 exactly.
+          for (const m of stream.meshes)
+            if (m.isSkinnedMesh && m.geometry.attributes.skinWeight && !m.geometry.attributes.skinWeight.normalized) m.normalizeSkinWeights();
           stream.level = mesh.level;
           const event = {
             meshIndex, primitiveIndex, level: mesh.level, levelCount: levels.length, stopLevel: stop, final,
