@@ -13,7 +13,7 @@ if(NOT TARGET wavemesh_meshio)
   # Without the transcoder (WAVEMESH_BUILD_TOOLS=OFF) there is no mesh reader: leave out
   # the suites that need it.
   message(WARNING "wavemesh_meshio not built: the mesh_io, corpus and samples suites left out")
-  list(FILTER WAVEMESH_TEST_SOURCES EXCLUDE REGEX "/(mesh_io|corpus|samples|gltf_[a-z_]+)_test\\.cpp$")
+  list(FILTER WAVEMESH_TEST_SOURCES EXCLUDE REGEX "/(mesh_io|corpus|samples|hostile_input|gltf_[a-z_]+)_test\\.cpp$")
 endif()
 
 add_executable(wavemesh_tests ${WAVEMESH_TEST_SOURCES})
@@ -28,6 +28,11 @@ if(TARGET wavemesh_meshio)
 endif()
 if(TARGET wavemesh_gltf)
   target_link_libraries(wavemesh_tests PRIVATE wavemesh_gltf)
+endif()
+# hostile_input_test.cpp runs the command-line tool for its exit status.
+if(TARGET gltf-transcode)
+  add_dependencies(wavemesh_tests gltf-transcode)
+  target_compile_definitions(wavemesh_tests PRIVATE WAVEMESH_TRANSCODE_PATH="$<TARGET_FILE:gltf-transcode>")
 endif()
 # The shared corpus beside the checkout; WAVEMESH_CORPUS in the environment overrides it.
 # The committed sample meshes, checked by samples_test.cpp.

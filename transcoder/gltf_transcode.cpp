@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -60,6 +61,9 @@ constexpr const char* kUsage =
     "  gltf-transcode compare IN [--position-bits N] [--json]\n"
     "      Sizes and decode times of the triangle primitives of IN (glTF or mesh) as Wavemesh,\n"
     "      Draco cl7, Draco cl10 and uncompressed (positions and connectivity).\n"
+    "  Every verb reading a glTF asset takes --allow-external-uris: read buffers from absolute\n"
+    "      paths, file: URIs and paths leading out of the asset's folder (by default only files\n"
+    "      inside that folder and data URIs are read).\n"
     "  gltf-transcode --help\n"
     "\n"
     "Exit status: 0 success, 1 failure, 2 usage error.\n";
@@ -91,6 +95,7 @@ struct Command {
   wavemesh::gltf::Codec codec = wavemesh::gltf::Codec::kWavemesh;  // encode to glTF
   bool codec_given = false;
   bool fallback = false;   // encode to glTF
+  wavemesh::gltf::ReadOptions read;  // --allow-external-uris
 };
 
 // What each verb accepts.
@@ -108,10 +113,10 @@ struct VerbSpec {
 
 const std::vector<VerbSpec>& verbSpecs() {
   static const std::vector<VerbSpec> specs = {
-      {"encode", Verb::kEncode, 2, {{"--position-bits", true}, {"--codec", true}, {"--fallback", false}}},
-      {"decode", Verb::kDecode, 2, {{"--level", true}}},
-      {"info", Verb::kInfo, 1, {{"--json", false}}},
-      {"compare", Verb::kCompare, 1, {{"--position-bits", true}, {"--json", false}}},
+      {"encode", Verb::kEncode, 2, {{"--position-bits", true}, {"--codec", true}, {"--fallback", false}, {"--allow-external-uris", false}}},
+      {"decode", Verb::kDecode, 2, {{"--level", true}, {"--allow-external-uris", false}}},
+      {"info", Verb::kInfo, 1, {{"--json", false}, {"--allow-external-uris", false}}},
+      {"compare", Verb::kCompare, 1, {{"--position-bits", true}, {"--json", false}, {"--allow-external-uris", false}}},
   };
   return specs;
 }
@@ -203,6 +208,7 @@ Command parseCommandLine(int argc, char** argv) {
     if (name == "--level") cmd.level = parseInteger(name, value, 0, INT32_MAX);
     if (name == "--json") cmd.json = true;
     if (name == "--fallback") cmd.fallback = true;
+    if (name == "--allow-external-uris") cmd.read.allow_external_uris = true;
     if (name == "--codec") {
       cmd.codec_given = true;
       if (value == "wavemesh") {
@@ -216,6 +222,12 @@ Command parseCommandLine(int argc, char** argv) {
   }
   if ((cmd.codec_given || cmd.fallback) && !gltfOutput)
     throw UsageError{"--codec and --fallback apply to glTF output (OUT.gltf or OUT.glb)"};
+  // The output must not be the input under any name (the library also refuses a glTF output
+  // whose buffer files would overwrite the input's).
+  std::error_code ec;
+  if (!cmd.output.empty() && std::filesystem::exists(cmd.output, ec) &&
+      std::filesystem::equivalent(cmd.input, cmd.output, ec) && !ec)
+    throw UsageError{cmd.output + " is the input file " + cmd.input + ": refusing to overwrite it"};
   return cmd;
 }
 
@@ -267,7 +279,7 @@ void saveBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
 namespace gltf = wavemesh::gltf;
 
 // A glTF asset, or a raw mesh file as a one-primitive asset.
-gltf::Asset loadAsset(const std::string& path) {
+gltf::Asset loadAsset(const std::string& path, const gltf::ReadOptions& options) {
   if (!isGltfPath(path)) {
     if (!meshio::canReadMesh(path))
       throw Failure{path + ": not a glTF asset (.gltf .glb) nor a mesh file (.obj .off .ply .stl)"};
@@ -276,7 +288,7 @@ gltf::Asset loadAsset(const std::string& path) {
     return gltf::assetFromMesh(mesh);
   }
   gltf::Asset asset;
-  gltf::Status s = gltf::readAsset(path, &asset);
+  gltf::Status s = gltf::readAsset(path, &asset, options);
   if (!s.ok()) throw Failure{s.error.text()};
   return asset;
 }
@@ -359,7 +371,7 @@ std::string pointerText(int mesh, int primitive) {
 }
 
 int runEncodeGltf(const Command& cmd) {
-  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::Asset asset = loadAsset(cmd.input, cmd.read);
   const uint64_t inputBytes = fileBytes(isGltfPath(cmd.input) ? assetFiles(cmd.input, asset) : std::vector<std::string>{cmd.input});
   gltf::EncodeOptions options;
   options.codec = cmd.codec;
@@ -412,7 +424,7 @@ int runEncode(const Command& cmd) {
 
 int runDecodeGltf(const Command& cmd) {
   if (!isGltfPath(cmd.output)) throw Failure{cmd.output + ": a glTF asset decodes into a .gltf or .glb file"};
-  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::Asset asset = loadAsset(cmd.input, cmd.read);
   gltf::DecodeOptions options;
   options.level = cmd.level;
   gltf::Report report;
@@ -528,7 +540,7 @@ std::string joined(const gltf::Json& root, const char* key) {
 }
 
 int runInfoGltf(const Command& cmd) {
-  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::Asset asset = loadAsset(cmd.input, cmd.read);
   std::vector<gltf::PrimitiveInfo> primitives;
   gltf::Status status = gltf::describeAsset(asset, &primitives);
   if (!status.ok()) throw Failure{"cannot read " + cmd.input + ": " + status.error.text()};
@@ -582,7 +594,7 @@ int runInfo(const Command& cmd) {
 }
 
 int runCompare(const Command& cmd) {
-  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::Asset asset = loadAsset(cmd.input, cmd.read);
   std::vector<gltf::PrimitiveComparison> rows;
   gltf::Status status = gltf::compareCodecs(asset, cmd.position_bits, &rows);
   if (!status.ok()) throw Failure{"cannot compare " + cmd.input + ": " + status.error.text()};

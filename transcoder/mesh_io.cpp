@@ -1409,6 +1409,20 @@ bool readMesh(const std::string& path, wavemesh::Mesh* mesh, std::string* error,
               ReadReport* report) {
   mesh->positions.clear();
   mesh->indices.clear();
+  if (report) *report = ReadReport();
+  if (!canReadMesh(path)) {
+    *error = path + ": unknown mesh format '" + lowerExtension(path) + "' (expected .obj, .off, .ply or .stl)";
+    return false;
+  }
+  std::string data;
+  if (!readFile(path, &data, error)) return false;
+  return parseMesh(path, data, mesh, error, report);
+}
+
+bool parseMesh(const std::string& path, std::string_view data, wavemesh::Mesh* mesh, std::string* error,
+               ReadReport* report) {
+  mesh->positions.clear();
+  mesh->indices.clear();
   ReadReport local_report;
   ReadReport* rep = report ? report : &local_report;
   *rep = ReadReport();
@@ -1417,8 +1431,6 @@ bool readMesh(const std::string& path, wavemesh::Mesh* mesh, std::string* error,
     *error = path + ": unknown mesh format '" + ext + "' (expected .obj, .off, .ply or .stl)";
     return false;
   }
-  std::string data;
-  if (!readFile(path, &data, error)) return false;
   Mesh result;
   try {
     if (ext == ".obj") {

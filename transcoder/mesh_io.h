@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "wavemesh/wavemesh.h"
 
@@ -37,6 +38,11 @@ struct ReadReport {
 // readMesh that also fills `report` (may be null). On failure `mesh` is left empty.
 bool readMesh(const std::string& path, wavemesh::Mesh* mesh, std::string* error,
               ReadReport* report);
+
+// readMesh on bytes already in memory: `name` (a file name or path) picks the format by its
+// extension and names the data in error messages. For in-memory pipelines and fuzzing.
+bool parseMesh(const std::string& name, std::string_view data, wavemesh::Mesh* mesh, std::string* error,
+               ReadReport* report = nullptr);
 
 // Whether the extension of `path` names a format readMesh / writeMesh handles.
 bool canReadMesh(const std::string& path);

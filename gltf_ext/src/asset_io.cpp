@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -125,9 +126,87 @@ bool hasScheme(const std::string& uri) {
   return false;
 }
 
-// Loads a buffer's bytes from its data URI or file.
-std::vector<uint8_t> loadUri(const std::string& uri, const std::string& base_dir, const std::string& ptr) {
+// Reads at most `limit` bytes of the regular file `path` (a buffer never needs more than its
+// byteLength: a huge file, or a device, costs no more than that).
+bool readFilePrefix(const fs::path& path, uint64_t limit, std::vector<uint8_t>* data, std::string* error) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) {
+    *error = "cannot open " + path.string() + ": " + (ec ? ec.message() : std::string("no such file"));
+    return false;
+  }
+  if (!fs::is_regular_file(st)) {
+    *error = "cannot read " + path.string() + ": not a regular file";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot open " + path.string() + ": " + std::strerror(errno);
+    return false;
+  }
+  const uintmax_t size = fs::file_size(path, ec);
+  const uint64_t want = ec ? 0 : std::min<uint64_t>(size, limit);
+  data->resize(static_cast<size_t>(want));
+  in.read(reinterpret_cast<char*>(data->data()), static_cast<std::streamsize>(want));
+  data->resize(static_cast<size_t>(in.gcount()));
+  if (in.bad()) {
+    *error = "cannot read " + path.string();
+    return false;
+  }
+  return true;
+}
+
+// Whether the arrays and objects of the JSON text nest deeper than `limit`: a scan of the
+// bytes (skipping strings) before the parser builds anything, since copying, comparing and
+// printing a nlohmann::json recurse on its depth.
+bool nestsDeeperThan(const uint8_t* p, size_t n, int limit) {
+  int depth = 0;
+  bool inString = false;
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t c = p[i];
+    if (inString) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        inString = false;
+      }
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return true;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return false;
+}
+
+// Whether the absolute, normal `path` is `dir` or lies below it.
+bool isInside(const fs::path& path, const fs::path& dir) {
+  const fs::path relative = path.lexically_relative(dir);
+  return !relative.empty() && *relative.begin() != "..";
+}
+
+fs::path canonicalPath(const fs::path& path) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  if (ec) return path.lexically_normal();
+  const fs::path canonical = fs::weakly_canonical(absolute, ec);
+  return ec ? absolute.lexically_normal() : canonical;
+}
+
+[[noreturn]] void outside(const std::string& uri, const std::string& ptr, const std::string& why) {
+  fail("URI_OUTSIDE_ASSET", ptr + "/uri",
+       "'" + uri + "' is not read: " + why + " (external URIs are refused unless allowed: ReadOptions::allow_external_uris, "
+       "gltf-transcode --allow-external-uris)");
+}
+
+// Loads a buffer's bytes (at most `limit`) from its data URI or file; `source` receives the
+// canonical path of the file read (empty for a data URI).
+std::vector<uint8_t> loadUri(const std::string& uri, const std::string& base_dir, const std::string& ptr,
+                             const ReadOptions& options, uint64_t limit, std::string* source) {
   std::vector<uint8_t> data;
+  source->clear();
   if (uri.compare(0, 5, "data:") == 0) {
     const size_t comma = uri.find(',');
     if (comma == std::string::npos) fail("BUFFER_MISSING", ptr, "malformed data URI (no ',')");
@@ -140,14 +219,49 @@ std::vector<uint8_t> loadUri(const std::string& uri, const std::string& base_dir
     }
     return data;
   }
-  if (hasScheme(uri)) fail("BUFFER_MISSING", ptr, "cannot load '" + uri + "': only relative file URIs and data URIs are read");
-  const fs::path file = fs::path(base_dir.empty() ? "." : base_dir) / percentDecode(uri);
+  std::string decoded;
+  bool fileScheme = false;
+  if (hasScheme(uri)) {
+    std::string scheme = uri.substr(0, uri.find(':'));
+    for (char& c : scheme) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (scheme != "file")
+      fail("BUFFER_MISSING", ptr, "cannot load '" + uri + "': only file paths and data URIs are read");
+    if (!options.allow_external_uris) outside(uri, ptr, "a file: URI");
+    // file:///path, file://localhost/path or file:/path.
+    std::string rest = uri.substr(5);
+    if (rest.compare(0, 2, "//") == 0) {
+      const size_t slash = rest.find('/', 2);
+      const std::string host = rest.substr(2, slash == std::string::npos ? std::string::npos : slash - 2);
+      if (!host.empty() && host != "localhost")
+        fail("BUFFER_MISSING", ptr, "cannot load '" + uri + "': file: URIs on another host are not read");
+      rest = slash == std::string::npos ? std::string() : rest.substr(slash);
+    }
+    decoded = percentDecode(rest);
+    if (decoded.empty() || decoded[0] != '/') fail("BUFFER_MISSING", ptr, "cannot load '" + uri + "': not an absolute file: URI");
+    fileScheme = true;
+  } else {
+    decoded = percentDecode(uri);
+  }
+  if (decoded.find('\0') != std::string::npos) fail("BUFFER_MISSING", ptr, "cannot load '" + uri + "': the path holds a NUL byte");
+  const fs::path folder = base_dir.empty() ? fs::path(".") : fs::path(base_dir);
+  const fs::path file = fileScheme ? fs::path(decoded) : folder / decoded;
+  const fs::path target = canonicalPath(file);
+  if (!options.allow_external_uris) {
+    if (!decoded.empty() && decoded[0] == '/') outside(uri, ptr, "an absolute path");
+    const fs::path root = canonicalPath(folder);
+    if (!isInside(target, root)) {
+      const bool lexicallyOut = !isInside((root / fs::path(decoded)).lexically_normal(), root);
+      outside(uri, ptr, std::string(lexicallyOut ? "it leads out of" : "a symbolic link leads out of") + " the asset's folder " +
+                            root.string() + " (to " + target.string() + ")");
+    }
+  }
   std::string error;
-  if (!readWholeFile(file.string(), &data, &error)) fail("BUFFER_MISSING", ptr, error);
+  if (!readFilePrefix(target, limit, &data, &error)) fail("BUFFER_MISSING", ptr, "'" + uri + "': " + error);
+  *source = target.string();
   return data;
 }
 
-void parseInto(const uint8_t* data, size_t size, const std::string& base_dir, Asset* asset) {
+void parseInto(const uint8_t* data, size_t size, const std::string& base_dir, const ReadOptions& options, Asset* asset) {
   const uint8_t* jsonBegin = data;
   size_t jsonSize = size;
   const uint8_t* bin = nullptr;
@@ -185,6 +299,8 @@ void parseInto(const uint8_t* data, size_t size, const std::string& base_dir, As
     jsonBegin += 3;
     jsonSize -= 3;
   }
+  if (nestsDeeperThan(jsonBegin, jsonSize, kMaxJsonDepth))
+    fail("INVALID_JSON", "", "nesting deeper than " + std::to_string(kMaxJsonDepth) + " (arrays and objects inside each other)");
   Json root;
   try {
     root = Json::parse(jsonBegin, jsonBegin + jsonSize);
@@ -205,6 +321,7 @@ void parseInto(const uint8_t* data, size_t size, const std::string& base_dir, As
   }
 
   asset->buffers.clear();
+  std::vector<std::string> sources;
   const Json& buffers = arrayOrEmpty(root, "buffers");
   for (size_t i = 0; i < buffers.size(); ++i) {
     const std::string ptr = pointerOf("buffers", i);
@@ -219,7 +336,9 @@ void parseInto(const uint8_t* data, size_t size, const std::string& base_dir, As
       bytes.assign(bin, bin + binSize);
     } else {
       if (!uri->is_string()) fail("BUFFER_MISSING", ptr + "/uri", "'uri' must be a string");
-      bytes = loadUri(uri->get<std::string>(), base_dir, ptr);
+      std::string source;
+      bytes = loadUri(uri->get<std::string>(), base_dir, ptr, options, length, &source);
+      if (!source.empty()) sources.push_back(std::move(source));
     }
     if (bytes.size() < length)
       fail("BUFFER_MISSING", ptr, "has " + std::to_string(bytes.size()) + " bytes, byteLength says " + std::to_string(length));
@@ -228,6 +347,7 @@ void parseInto(const uint8_t* data, size_t size, const std::string& base_dir, As
   }
   asset->json = std::move(root);
   asset->base_dir = base_dir;
+  asset->source_files = std::move(sources);
 }
 
 std::string lowerExtension(const std::string& path) {
@@ -238,7 +358,9 @@ std::string lowerExtension(const std::string& path) {
 
 std::string bufferFileName(const Json& buffers, size_t i, const std::string& stem) {
   if (i == 0) return stem + ".bin";
-  std::string name = buffers[i].value("name", std::string());
+  std::string name;
+  if (buffers[i].is_object() && buffers[i].contains("name") && buffers[i]["name"].is_string())
+    name = buffers[i]["name"].get<std::string>();
   bool plain = !name.empty() && name.size() <= 64;
   for (char c : name) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_');
   return stem + "." + (plain ? name : std::to_string(i)) + ".bin";
@@ -285,6 +407,14 @@ void glbBytes(const Json& root, const std::vector<uint8_t>* bin, std::vector<uin
   }
 }
 
+// Whether `a` and `b` name the same file: equal once symlinks and ".." are resolved, or
+// (both existing) the same inode under two names.
+bool sameFile(const std::string& a, const std::string& b) {
+  if (canonicalPath(a) == canonicalPath(b)) return true;
+  std::error_code ec;
+  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec) && !ec;
+}
+
 struct PendingFile {
   std::string path;
   std::string temp;
@@ -322,17 +452,22 @@ std::string writeTemp(const std::string& path, const uint8_t* bytes, size_t size
 
 using namespace detail;
 
-Status parseAsset(const uint8_t* data, size_t size, const std::string& base_dir, Asset* asset) {
-  return guarded([&] { parseInto(data, size, base_dir, asset); });
+Status parseAsset(const uint8_t* data, size_t size, const std::string& base_dir, Asset* asset,
+                  const ReadOptions& options) {
+  return guarded([&] { parseInto(data, size, base_dir, options, asset); });
 }
 
-Status readAsset(const std::string& path, Asset* asset) {
+Status readAsset(const std::string& path, Asset* asset, const ReadOptions& options) {
   std::vector<uint8_t> bytes;
   std::string error;
   if (!readWholeFile(path, &bytes, &error)) return Status::Error("IO_ERROR", "", error);
   const std::string dir = fs::path(path).parent_path().string();
-  Status s = parseAsset(bytes.data(), bytes.size(), dir, asset);
-  if (!s.ok()) s.error.message = path + ": " + s.error.message;
+  Status s = parseAsset(bytes.data(), bytes.size(), dir, asset, options);
+  if (!s.ok()) {
+    s.error.message = path + ": " + s.error.message;
+    return s;
+  }
+  asset->source_files.insert(asset->source_files.begin(), canonicalPath(path).string());
   return s;
 }
 
@@ -361,6 +496,18 @@ Status writeAsset(const Asset& asset, const std::string& path, std::vector<std::
     rebaseImageUris(root, asset.base_dir, dir);
     const bool glb = ext == ".glb";
     const std::vector<uint8_t>* bin = nullptr;
+    // Refuse to write over the files the asset came from, before writing anything.
+    {
+      std::vector<std::string> targets = {path};
+      if (root.contains("buffers") && root["buffers"].is_array())
+        for (size_t i = glb ? 1 : 0; i < root["buffers"].size(); ++i)
+          targets.push_back((out.parent_path() / bufferFileName(root["buffers"], i, stem)).string());
+      for (const std::string& target : targets)
+        for (const std::string& source : asset.source_files)
+          if (sameFile(target, source))
+            fail("INVALID_ARGUMENT", "", "refusing to write " + target + ": it is " + source +
+                                             ", a file the asset was read from (write to another name or folder)");
+    }
     if (root.contains("buffers") && root["buffers"].is_array()) {
       Json& buffers = root["buffers"];
       if (buffers.size() != asset.buffers.size()) fail("BUFFER_MISSING", "/buffers", "buffers and their bytes disagree");

@@ -19,13 +19,17 @@ struct GltfError {
   throw GltfError{Issue{std::move(code), std::move(pointer), std::move(message)}};
 }
 
-// Runs `body`, turning a GltfError into an error Status.
+// Runs `body`, turning a GltfError into an error Status. A nlohmann::json exception (a
+// member of an unexpected type that some access did not check first) becomes INVALID_JSON
+// rather than leaving the library.
 template <typename F>
 Status guarded(F&& body) {
   try {
     body();
   } catch (const GltfError& e) {
     return Status{e.issue};
+  } catch (const nlohmann::json::exception& e) {
+    return Status::Error("INVALID_JSON", "", std::string("a member has an unexpected type or value: ") + e.what());
   }
   return Status::Ok();
 }

@@ -36,37 +36,42 @@ Json* objectMember(Json& root, const char* key) {
   return it != root.end() && it->is_object() ? &*it : nullptr;
 }
 
-// Inside an extension object: every member named "bufferView", at any depth.
-void visitBufferViewMembers(Json& node, const std::function<void(Json&)>& visit) {
-  if (node.is_object()) {
-    for (auto& [key, value] : node.items()) {
-      if (key == "bufferView") {
-        visitIfIndex(value, visit);
-      } else if (key != "extras") {
-        visitBufferViewMembers(value, visit);
-      }
+// Every member named "bufferView" inside an extension object, at any depth; outside
+// extensions only "extensions" objects are looked for. "extras" are user data and left
+// alone; EXT_structural_metadata is handled explicitly. A walk with its own stack: the
+// parser bounds the depth of the document, but no walk here recurses on it.
+void visitExtensionBufferViews(Json& root, const std::function<void(Json&)>& visit) {
+  struct Item {
+    Json* node;
+    bool inExtension;
+  };
+  std::vector<Item> stack = {{&root, false}};
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    Json& node = *item.node;
+    if (node.is_array()) {
+      for (auto it = node.rbegin(); it != node.rend(); ++it) stack.push_back({&*it, item.inExtension});
+      continue;
     }
-  } else if (node.is_array()) {
-    for (Json& element : node) visitBufferViewMembers(element, visit);
-  }
-}
-
-// Outside extensions: looks for "extensions" objects (extras are user data and left alone).
-void visitExtensionBufferViews(Json& node, const std::function<void(Json&)>& visit) {
-  if (node.is_object()) {
+    if (!node.is_object()) continue;
+    std::vector<Item> children;
     for (auto& [key, value] : node.items()) {
       if (key == "extras") continue;
-      if (key == "extensions" && value.is_object()) {
-        for (auto& [name, extension] : value.items()) {
-          if (name == "EXT_structural_metadata") continue;  // handled explicitly
-          visitBufferViewMembers(extension, visit);
+      if (item.inExtension) {
+        if (key == "bufferView") {
+          visitIfIndex(value, visit);
+        } else {
+          children.push_back({&value, true});
         }
+      } else if (key == "extensions" && value.is_object()) {
+        for (auto& [name, extension] : value.items())
+          if (name != "EXT_structural_metadata") children.push_back({&extension, true});
       } else {
-        visitExtensionBufferViews(value, visit);
+        children.push_back({&value, false});
       }
     }
-  } else if (node.is_array()) {
-    for (Json& element : node) visitExtensionBufferViews(element, visit);
+    stack.insert(stack.end(), children.rbegin(), children.rend());
   }
 }
 

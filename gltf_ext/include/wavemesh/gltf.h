@@ -54,8 +54,12 @@ struct Issue {
 // Error codes:
 //   IO_ERROR              a file cannot be read or written
 //   INVALID_GLB           GLB framing (magic, version, lengths, chunks) is wrong
-//   INVALID_JSON          the JSON does not parse, or is not a glTF 2.0 document
+//   INVALID_JSON          the JSON does not parse, is not a glTF 2.0 document, nests arrays and
+//                         objects deeper than kMaxJsonDepth, or has a member of the wrong type
 //   BUFFER_MISSING        a buffer's file or data URI cannot be loaded, or is shorter than byteLength
+//   URI_OUTSIDE_ASSET     a buffer URI points outside the asset's folder (absolute path, "..",
+//                         a symlink leading out, a file: URI), refused unless
+//                         ReadOptions::allow_external_uris
 //   BUFFER_VIEW_INVALID   a buffer view lies outside its buffer, or refers to no buffer
 //   ACCESSOR_INVALID      an accessor's type, count, bufferView or sparse part is impossible
 //   PRIMITIVE_INVALID     a primitive's attributes or indices are unusable (index out of range, ...)
@@ -85,16 +89,37 @@ struct Asset {
   // Directory against which relative image URIs are resolved ("" = the current directory).
   // writeAsset rewrites relative image URIs when it writes the asset to another directory.
   std::string base_dir;
+  // The files the asset was read from (the .gltf / .glb and its external buffers), as
+  // canonical paths; readAsset and parseAsset fill it. writeAsset refuses to write over any
+  // of them.
+  std::vector<std::string> source_files;
+};
+
+// The deepest nesting of JSON arrays and objects readAsset / parseAsset accept (INVALID_JSON
+// beyond it, checked before the document is built): no glTF needs more, and everything that
+// walks the document stays within a bounded stack.
+constexpr int kMaxJsonDepth = 256;
+
+struct ReadOptions {
+  // By default only buffer URIs that resolve inside the asset's folder (base_dir) are read:
+  // relative paths without a ".." leading out and without a symlink leading out, and data
+  // URIs. Anything else fails with URI_OUTSIDE_ASSET. True also reads absolute paths, ".."
+  // out of the folder, symlinks out of it and file: URIs (file:///path). Other schemes
+  // (http:, ...) are never read.
+  bool allow_external_uris = false;
 };
 
 // Reads a .gltf (JSON, with its external buffers and data URIs) or .glb file, chosen by the
 // file's first bytes ("glTF" magic) rather than its name. Images are not read. Checks the
 // structure the library relies on: buffers present and long enough, buffer views inside
-// their buffers, accessors inside their buffer views.
-Status readAsset(const std::string& path, Asset* asset);
+// their buffers, accessors inside their buffer views. External buffers are confined to the
+// file's folder unless `options` lift it (see ReadOptions).
+Status readAsset(const std::string& path, Asset* asset, const ReadOptions& options = ReadOptions());
 
-// readAsset from bytes already in memory; external buffers are looked up in `base_dir`.
-Status parseAsset(const uint8_t* data, size_t size, const std::string& base_dir, Asset* asset);
+// readAsset from bytes already in memory; external buffers are looked up in (and by default
+// confined to) `base_dir`.
+Status parseAsset(const uint8_t* data, size_t size, const std::string& base_dir, Asset* asset,
+                  const ReadOptions& options = ReadOptions());
 
 // Writes `asset` as .glb or .gltf, chosen by the extension of `path` (any case).
 //   .glb:  buffer 0 becomes the BIN chunk; other buffers go to "<stem>.<name>.bin" beside it.
@@ -102,6 +127,8 @@ Status parseAsset(const uint8_t* data, size_t size, const std::string& base_dir,
 //          is the buffer's "name" if it is a plain word, else its index.
 // Every file is written to a temporary name and renamed once all of them are complete, the
 // main file last: on failure nothing is left behind and an existing `path` is untouched.
+// Fails (INVALID_ARGUMENT, nothing written) when a file it would write is one of
+// asset.source_files, or the same file under another name (symlinks and ".." resolved).
 // `written` (may be null) receives the paths written, the main file first.
 Status writeAsset(const Asset& asset, const std::string& path, std::vector<std::string>* written = nullptr);
 
