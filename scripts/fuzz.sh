@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of tests/fuzz (clang, AddressSanitizer, UBSan) into
+# build-fuzz/ and runs each for SECONDS (default 60), or only the TARGETs named.
+#
+#   scripts/fuzz.sh [SECONDS] [TARGET...]
+#
+# Installs clang and libclang-rt-14-dev (libFuzzer's runtime) with apt-get when missing,
+# through sudo when not root. Seeds are derived from ../shared/corpus (WAVEMESH_CORPUS
+# overrides it) into build-fuzz/fuzz/seeds/ by wavemesh-make-fuzz-seeds; what each target
+# finds interesting is kept in build-fuzz/fuzz/corpus/TARGET/ for the next run, and any
+# crashing, leaking, undefined-behaviour, out-of-memory or slow input in
+# build-fuzz/fuzz/findings/. Exits 1 when a target found something.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds=${1:-60}
+[ $# -gt 0 ] && shift
+all=(fuzz_stream_decode fuzz_stream_decoder fuzz_gltf_read fuzz_gltf_encode fuzz_mesh_read fuzz_round_trip)
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
+
+missing=()
+for p in clang libclang-rt-14-dev; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  as_root=()
+  [ "$(id -u)" -eq 0 ] || as_root=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${as_root[@]}" apt-get update -q
+  "${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+build=${WAVEMESH_FUZZ_BUILD_DIR:-build-fuzz}
+cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DWAVEMESH_FUZZ=ON -DWAVEMESH_BUILD_TESTS=OFF >/dev/null
+cmake --build "$build" -j2 --target wavemesh_fuzz_targets
+
+work="$build/fuzz"
+corpus=${WAVEMESH_CORPUS:-../shared/corpus}
+rm -rf "$work/seeds"
+mkdir -p "$work/seeds" "$work/findings" "$work/logs"
+if [ -d "$corpus" ]; then
+  "$build/tests/fuzz/wavemesh-make-fuzz-seeds" "$corpus" "$work/seeds"
+else
+  echo "fuzz.sh: no corpus at $corpus: the targets start from empty inputs" >&2
+fi
+
+failed=()
+summary=()
+for t in "${targets[@]}"; do
+  case "$t" in
+    fuzz_stream_decode | fuzz_stream_decoder) dict=stream.dict; max_len=8192 ;;
+    fuzz_gltf_read) dict=gltf.dict; max_len=65536 ;;
+    fuzz_gltf_encode) dict=gltf.dict; max_len=65536 ;;
+    fuzz_mesh_read) dict=mesh.dict; max_len=65536 ;;
+    fuzz_round_trip) dict=; max_len=2048 ;;
+    *) echo "fuzz.sh: unknown target $t (one of: ${all[*]})" >&2; exit 2 ;;
+  esac
+  mkdir -p "$work/corpus/$t" "$work/seeds/$t"
+  log="$work/logs/$t.log"
+  echo "== $t: ${seconds}s"
+  rc=0
+  dict_option=()
+  [ -z "$dict" ] || dict_option=(-dict="tests/fuzz/$dict")
+  "$build/tests/fuzz/$t" -max_total_time="$seconds" "${dict_option[@]}" -max_len="$max_len" \
+    -rss_limit_mb=2048 -timeout=20 -print_final_stats=1 -artifact_prefix="$work/findings/$t-" \
+    "$work/corpus/$t" "$work/seeds/$t" >"$log" 2>&1 || rc=$?
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  if [ "$rc" -ne 0 ]; then
+    failed+=("$t")
+    echo "$t FAILED (exit $rc); the end of $log:" >&2
+    tail -40 "$log" >&2
+    summary+=("$(printf '%-22s %12s executions  cov %6s  FAILED' "$t" "${runs:-?}" "${cov:-?}")")
+  else
+    summary+=("$(printf '%-22s %12s executions  cov %6s  ok' "$t" "${runs:-?}" "${cov:-?}")")
+  fi
+done
+printf '%s\n' "${summary[@]}"
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz.sh: findings in ${failed[*]}: inputs in $work/findings/" >&2
+  exit 1
+fi
