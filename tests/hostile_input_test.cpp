@@ -345,6 +345,35 @@ TEST(HostileInput, AccessorCountsAreCheckedBeforeAllocating) {
   }
 }
 
+// A 400-byte glTF whose POSITION accessor has no bufferView and 179 million elements (all
+// zeros) made encodeAsset allocate and process about 4 GB for a minute. Accessors without
+// bufferView are bounded (256 MiB), unless a compressed stream backs them.
+TEST(HostileInput, HugeAccessorsWithoutBufferViewAreRefused) {
+  gltf::Asset a = tetrahedron();
+  a.json["accessors"][0].erase("bufferView");
+  a.json["accessors"][0].erase("min");
+  a.json["accessors"][0].erase("max");
+  a.json["accessors"][0]["count"] = 178956970;
+  const gltf::Status s = gltf::encodeAsset(&a, {});
+  EXPECT_EQ(s.error.code, "ACCESSOR_INVALID");
+  EXPECT_EQ(s.error.pointer, "/accessors/0");
+  EXPECT_NE(s.error.message.find("256 MiB"), std::string::npos) << s.error.text();
+  // Just under the bound: accepted (all zeros, a degenerate but valid primitive).
+  gltf::Asset b = tetrahedron();
+  b.json["accessors"][0].erase("bufferView");
+  b.json["accessors"][0]["count"] = 4;
+  EXPECT_TRUE(gltf::encodeAsset(&b, {}).ok());
+  // A compressed primitive's POSITION has no bufferView and the stream's vertex count: not
+  // subject to the bound (here the count disagrees with the stream, a different error).
+  gltf::Asset c = tetrahedron();
+  ASSERT_TRUE(gltf::encodeAsset(&c, {}).ok());
+  const size_t position = c.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<size_t>();
+  c.json["accessors"][position]["count"] = 178956970;
+  const gltf::Status d = gltf::decodeAsset(&c);
+  EXPECT_FALSE(d.ok());
+  EXPECT_EQ(d.error.message.find("MiB"), std::string::npos) << d.error.text();
+}
+
 // A member of the wrong type anywhere is an error Status, not an exception.
 TEST(HostileInput, WrongMemberTypesAreErrors) {
   const gltf::Asset good = tetrahedron();

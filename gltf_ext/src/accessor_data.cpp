@@ -208,10 +208,34 @@ ElementFormat elementFormat(const Json& accessor, const std::string& ptr) {
 
 void validateAccessors(const Workspace& ws) {
   const Json& accessors = arrayOrEmpty(ws.json(), "accessors");
+  // Accessors a compressed primitive uses: a stream, not the file, backs their count.
+  std::vector<uint8_t> streamBacked(accessors.size(), 0);
+  for (const Json& mesh : arrayOrEmpty(ws.json(), "meshes")) {
+    if (!mesh.is_object()) continue;
+    for (const Json& p : arrayOrEmpty(mesh, "primitives")) {
+      if (!p.is_object() || !p.contains("extensions") || !p["extensions"].is_object()) continue;
+      if (!p["extensions"].contains(kExtensionName) && !p["extensions"].contains(kDracoExtensionName)) continue;
+      auto mark = [&](const Json& index) {
+        if (index.is_number_integer() && index.get<int64_t>() >= 0 && static_cast<uint64_t>(index.get<int64_t>()) < accessors.size())
+          streamBacked[static_cast<size_t>(index.get<int64_t>())] = 1;
+      };
+      if (p.contains("indices")) mark(p["indices"]);
+      if (p.contains("attributes") && p["attributes"].is_object())
+        for (const auto& [name, index] : p["attributes"].items()) mark(index);
+    }
+  }
   for (size_t i = 0; i < accessors.size(); ++i) {
     const std::string ptr = pointerOf("accessors", i);
     const ElementFormat f = elementFormat(accessors[i], ptr);
     const size_t count = accessorCount(accessors[i], ptr);
+    // Without a bufferView an accessor is zeros (plus its sparse values): a few bytes of JSON
+    // must not make the library allocate and process gigabytes.
+    if (!accessors[i].contains("bufferView") && !streamBacked[i] &&
+        static_cast<uint64_t>(count) * f.element_size > kMaxZeroAccessorBytes)
+      fail("ACCESSOR_INVALID", ptr, "an accessor without bufferView of " + std::to_string(count) + " elements (" +
+                                        std::to_string(static_cast<uint64_t>(count) * f.element_size) +
+                                        " bytes) is larger than this library handles (" +
+                                        std::to_string(kMaxZeroAccessorBytes >> 20) + " MiB)");
     elementRange(ws, accessors[i], f, count, ptr);
     sparsePart(ws, accessors[i], f, count, ptr);
   }

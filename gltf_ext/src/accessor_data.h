@@ -33,8 +33,13 @@ struct ElementFormat {
 // component type.
 ElementFormat elementFormat(const Json& accessor, const std::string& pointer);
 
-// Checks every accessor: format, count, and that its elements and sparse parts lie inside
-// their buffer views.
+// The largest accessor without bufferView (all zeros but for its sparse values) that is not
+// backed by a compressed stream: 256 MiB.
+constexpr uint64_t kMaxZeroAccessorBytes = uint64_t{1} << 28;
+
+// Checks every accessor: format, count, that its elements and sparse parts lie inside their
+// buffer views, and that one without bufferView is within kMaxZeroAccessorBytes unless a
+// compressed primitive uses it.
 void validateAccessors(const Workspace& ws);
 
 // Dense copy of accessor `index`: count * element_size bytes, sparse substitutions applied,
