@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -372,6 +373,60 @@ TEST(HostileInput, HugeAccessorsWithoutBufferViewAreRefused) {
   const gltf::Status d = gltf::decodeAsset(&c);
   EXPECT_FALSE(d.ok());
   EXPECT_EQ(d.error.message.find("MiB"), std::string::npos) << d.error.text();
+}
+
+// Found by hand while fuzzing: describeAsset read counts and level figures with
+// nlohmann's value<uint32_t>(), which converts a float such as 1e300 out of range (undefined
+// behaviour, reported by UBSan), and printed -5 bytes as 18446744073709551611. Integer
+// members that are not non-negative integers now count as absent (0).
+TEST(HostileInput, FloatCountsAreNotConverted) {
+  const std::string text = R"({"asset":{"version":"2.0"},
+    "accessors":[{"componentType":5126,"count":1e300,"type":"VEC3"}],
+    "meshes":[{"primitives":[{"attributes":{"POSITION":0},"extensions":{"EXT_wavemesh_compression":
+      {"bufferView":0,"levels":[{"byteLength":-5,"vertices":1e300,"triangles":-1.5}]}}}]}],
+    "bufferViews":[{"buffer":0,"byteLength":1e300}],"buffers":[{"byteLength":4,"uri":"data:,abcd"}]})";
+  gltf::Asset a;
+  ASSERT_TRUE(parseText(text, &a).ok());
+  std::vector<gltf::PrimitiveInfo> info;
+  ASSERT_TRUE(gltf::describeAsset(a, &info).ok());
+  ASSERT_EQ(info.size(), 1u);
+  EXPECT_EQ(info[0].vertices, 0u);
+  EXPECT_EQ(info[0].bytes, 0u);
+  ASSERT_EQ(info[0].levels.size(), 1u);
+  EXPECT_EQ(info[0].levels[0].byte_length, 0u);
+  EXPECT_EQ(info[0].levels[0].vertices, 0u);
+  EXPECT_EQ(info[0].levels[0].triangles, 0u);
+  EXPECT_FALSE(gltf::decodeAsset(&a).ok());
+  // componentType as a float: an unknown component type, not a conversion.
+  gltf::Asset b = tetrahedron();
+  b.json["accessors"][0]["componentType"] = 1e300;
+  const gltf::Status s = gltf::encodeAsset(&b, {});
+  EXPECT_EQ(s.error.code, "ACCESSOR_INVALID");
+  EXPECT_EQ(s.error.pointer, "/accessors/0/componentType");
+}
+
+// Found by fuzz_gltf_encode (a slow unit): matching the decoded vertices to the input's took
+// time cubic in the number of triangles at the same grid positions: 1000 triangles whose
+// 3000 vertices all lie at one point took 8 s, 4000 took 507 s (a 256 KB file). The match now
+// looks for two candidates at most and skips matched triangles: 0.05 s for 4000.
+TEST(HostileInput, CoincidentTrianglesMatchQuickly) {
+  wavemesh::Mesh mesh;
+  const uint32_t triangles = 3000;
+  mesh.positions.assign(9 * triangles, 0.0f);
+  mesh.positions[0] = mesh.positions[1] = mesh.positions[2] = 1.0f;  // a non-zero extent
+  for (uint32_t v = 0; v < 3 * triangles; ++v) mesh.indices.push_back(v);
+  gltf::Asset a = gltf::assetFromMesh(mesh);
+  gltf::Report report;
+  const auto start = std::chrono::steady_clock::now();
+  const gltf::Status s = gltf::encodeAsset(&a, {}, &report);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(s.ok()) << s.error.text();
+  EXPECT_LT(seconds, 10.0);  // about 200 s before the fix
+  ASSERT_EQ(report.primitives.size(), 1u);
+  EXPECT_EQ(report.primitives[0].action, "wavemesh");
+  gltf::Asset b = a;
+  ASSERT_TRUE(gltf::decodeAsset(&b).ok());
+  EXPECT_EQ(b.json["accessors"].size(), 2u);
 }
 
 // A member of the wrong type anywhere is an error Status, not an exception.

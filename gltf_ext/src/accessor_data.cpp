@@ -138,7 +138,7 @@ SparsePart sparsePart(const Workspace& ws, const Json& accessor, const ElementFo
   const int64_t vv = requiredIndex(values, "bufferView", ws.viewCount(), sp + "/values", "ACCESSOR_INVALID");
   const uint64_t io = optionalCount(indices, "byteOffset", 0, sp + "/indices", "ACCESSOR_INVALID");
   const uint64_t vo = optionalCount(values, "byteOffset", 0, sp + "/values", "ACCESSOR_INVALID");
-  const int it_type = indices.value("componentType", 0);
+  const int it_type = static_cast<int>(std::min<uint64_t>(integerOr(indices, "componentType", 0), INT32_MAX));
   if (it_type != kUnsignedByte && it_type != kUnsignedShort && it_type != kUnsignedInt)
     fail("ACCESSOR_INVALID", sp + "/indices", "sparse indices must be unsigned byte, short or int");
   const std::vector<uint8_t>& ib = ws.viewBytes(static_cast<size_t>(iv));
@@ -172,7 +172,7 @@ size_t accessorCount(const Json& accessor, const std::string& ptr) {
 ElementFormat elementFormat(const Json& accessor, const std::string& ptr) {
   if (!accessor.is_object()) fail("ACCESSOR_INVALID", ptr, "an accessor must be an object");
   ElementFormat f;
-  f.component_type = accessor.value("componentType", 0);
+  f.component_type = static_cast<int>(std::min<uint64_t>(integerOr(accessor, "componentType", 0), INT32_MAX));
   f.component_size = componentSize(f.component_type);
   if (f.component_size == 0)
     fail("ACCESSOR_INVALID", ptr + "/componentType", "unknown componentType " + std::to_string(f.component_type));

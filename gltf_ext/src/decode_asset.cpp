@@ -92,7 +92,7 @@ class Decoder {
     if (e.contains("levels")) {
       uint64_t sum = 0;
       if (!e["levels"].is_array()) fail("PRIMITIVE_INVALID", ptr + "/levels", "'levels' must be an array");
-      for (const Json& l : e["levels"]) sum += l.is_object() ? l.value("byteLength", uint64_t{0}) : 0;
+      for (const Json& l : e["levels"]) sum += integerOr(l, "byteLength", 0);
       if (e["levels"].size() != info.levels.size() || sum != stream.size())
         fail("STREAM_INVALID", ptr + "/levels", "the level index does not match the stream (" +
                                                     std::to_string(e["levels"].size()) + " levels, " + std::to_string(sum) +

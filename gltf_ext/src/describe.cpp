@@ -19,7 +19,7 @@ uint64_t accessorBytes(const Json& accessors, const Json& index, const std::stri
     fail("PRIMITIVE_INVALID", ptr, "not an accessor index");
   const Json& a = accessors[index.get<size_t>()];
   if (!a.contains("bufferView")) return 0;
-  return a.value("count", uint64_t{0}) * elementFormat(a, ptr).element_size;
+  return integerOr(a, "count", 0) * elementFormat(a, ptr).element_size;
 }
 
 uint64_t trianglesDrawn(int mode, uint64_t count) {
@@ -62,12 +62,12 @@ void describeInto(const Asset& asset, std::vector<PrimitiveInfo>* out) {
     const Json* position = p["attributes"].contains("POSITION") ? &p["attributes"]["POSITION"] : nullptr;
     if (position) {
       const int64_t a = optionalIndex(p["attributes"], "POSITION", accessors.size(), ref.pointer + "/attributes", "PRIMITIVE_INVALID");
-      info.vertices = accessors[static_cast<size_t>(a)].value("count", uint32_t{0});
+      info.vertices = integerOr32(accessors[static_cast<size_t>(a)], "count", 0);
       info.bytes = accessorBytes(accessors, *position, ref.pointer + "/attributes/POSITION");
     }
     if (p.contains("indices")) {
       const int64_t a = optionalIndex(p, "indices", accessors.size(), ref.pointer, "PRIMITIVE_INVALID");
-      info.triangles = static_cast<uint32_t>(trianglesDrawn(info.mode, accessors[static_cast<size_t>(a)].value("count", uint64_t{0})));
+      info.triangles = static_cast<uint32_t>(trianglesDrawn(info.mode, integerOr(accessors[static_cast<size_t>(a)], "count", 0)));
       info.bytes += accessorBytes(accessors, p["indices"], ref.pointer + "/indices");
     } else {
       info.triangles = static_cast<uint32_t>(trianglesDrawn(info.mode, info.vertices));
@@ -80,12 +80,12 @@ void describeInto(const Asset& asset, std::vector<PrimitiveInfo>* out) {
       if (!e.is_object()) fail("PRIMITIVE_INVALID", ptr, "the extension must be an object");
       const int64_t view = requiredIndex(e, "bufferView", views.size(), ptr, "PRIMITIVE_INVALID");
       info.codec = name;
-      info.bytes = views[static_cast<size_t>(view)].value("byteLength", uint64_t{0});
+      info.bytes = integerOr(views[static_cast<size_t>(view)], "byteLength", 0);
       info.fallback = position && accessors[position->get<size_t>()].contains("bufferView");
       if (e.contains("levels") && e["levels"].is_array()) {
         for (const Json& l : e["levels"]) {
           if (!l.is_object()) continue;
-          info.levels.push_back({l.value("byteLength", uint64_t{0}), l.value("vertices", uint32_t{0}), l.value("triangles", uint32_t{0})});
+          info.levels.push_back({integerOr(l, "byteLength", 0), integerOr32(l, "vertices", 0), integerOr32(l, "triangles", 0)});
         }
         if (!info.levels.empty()) info.triangles = info.levels.back().triangles;
       }

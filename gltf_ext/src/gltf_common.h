@@ -66,6 +66,23 @@ inline uint64_t optionalCount(const Json& object, const char* key, uint64_t fall
   return static_cast<uint64_t>(it->get<int64_t>());
 }
 
+// A member as a non-negative integer; `fallback` when absent or anything else (a float, a
+// negative number, a string). For figures that are reported or compared, not relied on. It
+// never converts a float out of the target's range (undefined behaviour, as nlohmann's
+// value() does for {"count": 1e300}).
+inline uint64_t integerOr(const Json& object, const char* key, uint64_t fallback) {
+  if (!object.is_object()) return fallback;
+  auto it = object.find(key);
+  if (it == object.end() || !it->is_number_integer()) return fallback;
+  if (it->is_number_unsigned()) return it->get<uint64_t>();
+  const int64_t v = it->get<int64_t>();
+  return v < 0 ? fallback : static_cast<uint64_t>(v);
+}
+inline uint32_t integerOr32(const Json& object, const char* key, uint32_t fallback) {
+  const uint64_t v = integerOr(object, key, fallback);
+  return v > UINT32_MAX ? UINT32_MAX : static_cast<uint32_t>(v);
+}
+
 inline const Json& arrayOrEmpty(const Json& root, const char* key) {
   static const Json kEmpty = Json::array();
   auto it = root.find(key);

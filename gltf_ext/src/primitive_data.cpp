@@ -1,5 +1,6 @@
 #include "primitive_data.h"
 
+#include <algorithm>
 #include <numeric>
 
 namespace wavemesh {
@@ -101,7 +102,7 @@ void checkVertexCounts(const Json& root, const Json& primitive, size_t vertices,
       if (!index.is_number_integer() || index.get<int64_t>() < 0 || static_cast<size_t>(index.get<int64_t>()) >= accessors.size())
         fail("PRIMITIVE_INVALID", where + "/" + semantic, "not an accessor index");
       const Json& a = accessors[static_cast<size_t>(index.get<int64_t>())];
-      const uint64_t count = a.value("count", uint64_t{0});
+      const uint64_t count = integerOr(a, "count", 0);
       if (count != vertices)
         fail("PRIMITIVE_INVALID", where + "/" + semantic,
              "has " + std::to_string(count) + " elements, POSITION has " + std::to_string(vertices));
@@ -195,7 +196,7 @@ size_t AccessorEditor::writeIndices(const std::vector<uint32_t>& values, size_t 
   int preferred = kUnsignedShort;
   if (p.contains("indices")) {
     const size_t original = p["indices"].get<size_t>();
-    preferred = ws_.json()["accessors"][original].value("componentType", kUnsignedShort);
+    preferred = static_cast<int>(std::min<uint64_t>(integerOr(ws_.json()["accessors"][original], "componentType", kUnsignedShort), INT32_MAX));
     index = own(original, "indices");
   } else {
     index = static_cast<size_t>(ws_.addAccessor(Json::object()));

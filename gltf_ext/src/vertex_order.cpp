@@ -85,16 +85,22 @@ bool matchDecodedVertices(const std::vector<uint32_t>& input_triangles, const st
     return false;
   }
   const size_t inputVertices = input_grid.size() / 3, decodedVertices = decoded_grid.size() / 3;
-  std::unordered_map<TriangleKey, std::vector<uint32_t>, KeyHash> buckets;
+  // The input triangles at each set of corner positions, in input order; `first`: none
+  // before it is still unmatched.
+  struct Bucket {
+    std::vector<uint32_t> triangles;
+    size_t first = 0;
+  };
+  std::unordered_map<TriangleKey, Bucket, KeyHash> buckets;
   buckets.reserve(triangles);
   for (size_t s = 0; s < triangles; ++s)
-    buckets[canonicalKey(input_grid, &input_triangles[3 * s])].push_back(static_cast<uint32_t>(s));
+    buckets[canonicalKey(input_grid, &input_triangles[3 * s])].triangles.push_back(static_cast<uint32_t>(s));
 
   std::vector<uint32_t>& map = *decoded_to_input;
   map.assign(decodedVertices, kUnset);
   std::vector<uint32_t> inverse(inputVertices, kUnset);
   std::vector<uint8_t> inputUsed(triangles, 0), done(triangles, 0);
-  std::vector<const std::vector<uint32_t>*> bucketOf(triangles, nullptr);
+  std::vector<Bucket*> bucketOf(triangles, nullptr);
   for (size_t t = 0; t < triangles; ++t) {
     for (int k = 0; k < 3; ++k) {
       if (decoded_triangles[3 * t + k] >= decodedVertices) {
@@ -123,14 +129,24 @@ bool matchDecodedVertices(const std::vector<uint32_t>& input_triangles, const st
     uint32_t corner[3];  // input vertex of each decoded corner
   };
   std::vector<Candidate> candidates;
-  // The input triangles decoded triangle t can still be, given the map so far.
+  // Many triangles at the same positions (a mesh collapsed to a few points) make the search
+  // long: past this many candidate tests the match is given up (the primitive stays
+  // uncompressed) rather than taking minutes.
+  const uint64_t budget = 256 * static_cast<uint64_t>(triangles) + (uint64_t{1} << 22);
+  uint64_t work = 0;
+  // The first two distinct ways decoded triangle t can still be an input triangle, given the
+  // map so far: a decision needs to know only whether there is none, one or more.
   auto findCandidates = [&](size_t t) {
     candidates.clear();
     const uint32_t* d = &decoded_triangles[3 * t];
-    for (uint32_t s : *bucketOf[t]) {
+    Bucket& bucket = *bucketOf[t];
+    while (bucket.first < bucket.triangles.size() && inputUsed[bucket.triangles[bucket.first]]) ++bucket.first;
+    for (size_t i = bucket.first; i < bucket.triangles.size() && candidates.size() < 2 && work <= budget; ++i) {
+      const uint32_t s = bucket.triangles[i];
       if (inputUsed[s]) continue;
+      ++work;
       const uint32_t* in = &input_triangles[3 * s];
-      for (int r = 0; r < 3; ++r) {
+      for (int r = 0; r < 3 && candidates.size() < 2; ++r) {
         Candidate c{s, {in[r], in[(r + 1) % 3], in[(r + 2) % 3]}};
         bool ok = true;
         for (int k = 0; k < 3 && ok; ++k) {
@@ -164,12 +180,17 @@ bool matchDecodedVertices(const std::vector<uint32_t>& input_triangles, const st
   // decided, at the first triangle left.
   for (size_t t = triangles; t-- > 0;) queue.push_back(static_cast<uint32_t>(t));
   size_t nextUndecided = 0;
+  const std::string tooAmbiguous = "too many triangles at the same grid positions to match the decoded vertices";
   for (;;) {
     while (!queue.empty()) {
       const size_t t = queue.back();
       queue.pop_back();
       if (done[t]) continue;
       findCandidates(t);
+      if (work > budget) {
+        *why = tooAmbiguous;
+        return false;
+      }
       if (candidates.empty()) {
         *why = "decoded triangle " + std::to_string(t) + " matches no input triangle consistently";
         return false;
@@ -179,6 +200,10 @@ bool matchDecodedVertices(const std::vector<uint32_t>& input_triangles, const st
     while (nextUndecided < triangles && done[nextUndecided]) ++nextUndecided;
     if (nextUndecided == triangles) break;
     findCandidates(nextUndecided);
+    if (work > budget) {
+      *why = tooAmbiguous;
+      return false;
+    }
     if (candidates.empty()) {
       *why = "decoded triangle " + std::to_string(nextUndecided) + " matches no input triangle consistently";
       return false;
