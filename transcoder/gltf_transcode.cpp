@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -73,6 +74,9 @@ constexpr const char* kUsage =
     "  gltf-transcode encode|decode IN... --out-dir DIR [--jobs N] [--format glb|gltf] [--json]\n"
     "      Many files or folders at once (see gltf-transcode encode --out-dir D --help).\n"
     "  encode and decode take --quiet: no progress line on the terminal.\n"
+    "  Every verb reading a glTF asset takes --allow-external-uris: read buffers from absolute\n"
+    "      paths, file: URIs and paths leading out of the asset's folder (by default only files\n"
+    "      inside that folder and data URIs are read).\n"
     "  gltf-transcode --help\n"
     "\n"
     "Exit status: 0 success, 1 failure, 2 usage error.\n";
@@ -107,6 +111,7 @@ struct Command {
   // encode to glTF, compare: attribute quantization (wavemesh::gltf::EncodeOptions)
   int normal_bits = 10, texcoord_bits = 12, color_bits = 8, generic_bits = 12;
   bool quiet = false;      // encode, decode: no progress line
+  wavemesh::gltf::ReadOptions read;  // --allow-external-uris
 };
 
 // What each verb accepts.
@@ -126,12 +131,12 @@ const std::vector<VerbSpec>& verbSpecs() {
   static const std::vector<VerbSpec> specs = {
       {"encode", Verb::kEncode, 2, {{"--position-bits", true}, {"--codec", true}, {"--fallback", false}, {"--normal-bits", true},
                                     {"--texcoord-bits", true}, {"--color-bits", true}, {"--generic-bits", true},
-                                    {"--exact-attributes", false}, {"--quiet", false}}},
-      {"decode", Verb::kDecode, 2, {{"--level", true}, {"--quiet", false}}},
-      {"info", Verb::kInfo, 1, {{"--json", false}}},
+                                    {"--exact-attributes", false}, {"--quiet", false}, {"--allow-external-uris", false}}},
+      {"decode", Verb::kDecode, 2, {{"--level", true}, {"--quiet", false}, {"--allow-external-uris", false}}},
+      {"info", Verb::kInfo, 1, {{"--json", false}, {"--allow-external-uris", false}}},
       {"compare", Verb::kCompare, 1, {{"--position-bits", true}, {"--json", false}, {"--normal-bits", true},
                                       {"--texcoord-bits", true}, {"--color-bits", true}, {"--generic-bits", true},
-                                      {"--exact-attributes", false}}},
+                                      {"--exact-attributes", false}, {"--allow-external-uris", false}}},
   };
   return specs;
 }
@@ -230,6 +235,7 @@ Command parseCommandLine(int argc, char** argv) {
     if (name == "--generic-bits") cmd.generic_bits = parseInteger(name, value, 0, 24);
     if (name == "--exact-attributes") cmd.normal_bits = cmd.texcoord_bits = cmd.color_bits = cmd.generic_bits = 0;
     if (name == "--quiet") cmd.quiet = true;
+    if (name == "--allow-external-uris") cmd.read.allow_external_uris = true;
     if (name == "--codec") {
       cmd.codec_given = true;
       if (value == "wavemesh") {
@@ -243,6 +249,12 @@ Command parseCommandLine(int argc, char** argv) {
   }
   if ((cmd.codec_given || cmd.fallback) && !gltfOutput)
     throw UsageError{"--codec and --fallback apply to glTF output (OUT.gltf or OUT.glb)"};
+  // The output must not be the input under any name (the library also refuses a glTF output
+  // whose buffer files would overwrite the input's).
+  std::error_code ec;
+  if (!cmd.output.empty() && std::filesystem::exists(cmd.output, ec) &&
+      std::filesystem::equivalent(cmd.input, cmd.output, ec) && !ec)
+    throw UsageError{cmd.output + " is the input file " + cmd.input + ": refusing to overwrite it"};
   return cmd;
 }
 
@@ -294,7 +306,7 @@ void saveBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
 namespace gltf = wavemesh::gltf;
 
 // A glTF asset, or a raw mesh file as a one-primitive asset.
-gltf::Asset loadAsset(const std::string& path) {
+gltf::Asset loadAsset(const std::string& path, const gltf::ReadOptions& options) {
   if (!isGltfPath(path)) {
     if (!meshio::canReadMesh(path))
       throw Failure{path + ": not a glTF asset (.gltf .glb) nor a mesh file (.obj .off .ply .stl)"};
@@ -303,7 +315,7 @@ gltf::Asset loadAsset(const std::string& path) {
     return gltf::assetFromMesh(mesh);
   }
   gltf::Asset asset;
-  gltf::Status s = gltf::readAsset(path, &asset);
+  gltf::Status s = gltf::readAsset(path, &asset, options);
   if (!s.ok()) throw Failure{s.error.text()};
   return asset;
 }
@@ -390,7 +402,7 @@ std::vector<std::string> saveAssetFile(const std::string& path, gltf::Asset* ass
 AssetRun encodeGltfFile(const Command& cmd, const std::function<void(double)>& progress, batch::ImageCopier* images,
                         std::vector<std::string>* warnings) {
   AssetRun run;
-  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::Asset asset = loadAsset(cmd.input, cmd.read);
   run.input_bytes = fileBytes(isGltfPath(cmd.input) ? assetFiles(cmd.input, asset) : std::vector<std::string>{cmd.input});
   gltf::EncodeOptions options;
   options.codec = cmd.codec;
@@ -457,7 +469,7 @@ int runEncode(const Command& cmd) {
 AssetRun decodeGltfFile(const Command& cmd, batch::ImageCopier* images, std::vector<std::string>* warnings) {
   if (!isGltfPath(cmd.output)) throw Failure{cmd.output + ": a glTF asset decodes into a .gltf or .glb file"};
   AssetRun run;
-  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::Asset asset = loadAsset(cmd.input, cmd.read);
   run.input_bytes = fileBytes(assetFiles(cmd.input, asset));
   gltf::DecodeOptions options;
   options.level = cmd.level;
@@ -580,7 +592,7 @@ std::string joined(const gltf::Json& root, const char* key) {
 }
 
 int runInfoGltf(const Command& cmd) {
-  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::Asset asset = loadAsset(cmd.input, cmd.read);
   std::vector<gltf::PrimitiveInfo> primitives;
   gltf::Status status = gltf::describeAsset(asset, &primitives);
   if (!status.ok()) throw Failure{"cannot read " + cmd.input + ": " + status.error.text()};
@@ -634,7 +646,7 @@ int runInfo(const Command& cmd) {
 }
 
 int runCompare(const Command& cmd) {
-  gltf::Asset asset = loadAsset(cmd.input);
+  gltf::Asset asset = loadAsset(cmd.input, cmd.read);
   gltf::EncodeOptions options;
   options.position_bits = cmd.position_bits;
   setAttributeBits(cmd, &options);

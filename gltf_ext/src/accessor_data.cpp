@@ -138,7 +138,7 @@ SparsePart sparsePart(const Workspace& ws, const Json& accessor, const ElementFo
   const int64_t vv = requiredIndex(values, "bufferView", ws.viewCount(), sp + "/values", "ACCESSOR_INVALID");
   const uint64_t io = optionalCount(indices, "byteOffset", 0, sp + "/indices", "ACCESSOR_INVALID");
   const uint64_t vo = optionalCount(values, "byteOffset", 0, sp + "/values", "ACCESSOR_INVALID");
-  const int it_type = indices.value("componentType", 0);
+  const int it_type = static_cast<int>(std::min<uint64_t>(integerOr(indices, "componentType", 0), INT32_MAX));
   if (it_type != kUnsignedByte && it_type != kUnsignedShort && it_type != kUnsignedInt)
     fail("ACCESSOR_INVALID", sp + "/indices", "sparse indices must be unsigned byte, short or int");
   const std::vector<uint8_t>& ib = ws.viewBytes(static_cast<size_t>(iv));
@@ -172,7 +172,7 @@ size_t accessorCount(const Json& accessor, const std::string& ptr) {
 ElementFormat elementFormat(const Json& accessor, const std::string& ptr) {
   if (!accessor.is_object()) fail("ACCESSOR_INVALID", ptr, "an accessor must be an object");
   ElementFormat f;
-  f.component_type = accessor.value("componentType", 0);
+  f.component_type = static_cast<int>(std::min<uint64_t>(integerOr(accessor, "componentType", 0), INT32_MAX));
   f.component_size = componentSize(f.component_type);
   if (f.component_size == 0)
     fail("ACCESSOR_INVALID", ptr + "/componentType", "unknown componentType " + std::to_string(f.component_type));
@@ -208,10 +208,34 @@ ElementFormat elementFormat(const Json& accessor, const std::string& ptr) {
 
 void validateAccessors(const Workspace& ws) {
   const Json& accessors = arrayOrEmpty(ws.json(), "accessors");
+  // Accessors a compressed primitive uses: a stream, not the file, backs their count.
+  std::vector<uint8_t> streamBacked(accessors.size(), 0);
+  for (const Json& mesh : arrayOrEmpty(ws.json(), "meshes")) {
+    if (!mesh.is_object()) continue;
+    for (const Json& p : arrayOrEmpty(mesh, "primitives")) {
+      if (!p.is_object() || !p.contains("extensions") || !p["extensions"].is_object()) continue;
+      if (!p["extensions"].contains(kExtensionName) && !p["extensions"].contains(kDracoExtensionName)) continue;
+      auto mark = [&](const Json& index) {
+        if (index.is_number_integer() && index.get<int64_t>() >= 0 && static_cast<uint64_t>(index.get<int64_t>()) < accessors.size())
+          streamBacked[static_cast<size_t>(index.get<int64_t>())] = 1;
+      };
+      if (p.contains("indices")) mark(p["indices"]);
+      if (p.contains("attributes") && p["attributes"].is_object())
+        for (const auto& [name, index] : p["attributes"].items()) mark(index);
+    }
+  }
   for (size_t i = 0; i < accessors.size(); ++i) {
     const std::string ptr = pointerOf("accessors", i);
     const ElementFormat f = elementFormat(accessors[i], ptr);
     const size_t count = accessorCount(accessors[i], ptr);
+    // Without a bufferView an accessor is zeros (plus its sparse values): a few bytes of JSON
+    // must not make the library allocate and process gigabytes.
+    if (!accessors[i].contains("bufferView") && !streamBacked[i] &&
+        static_cast<uint64_t>(count) * f.element_size > kMaxZeroAccessorBytes)
+      fail("ACCESSOR_INVALID", ptr, "an accessor without bufferView of " + std::to_string(count) + " elements (" +
+                                        std::to_string(static_cast<uint64_t>(count) * f.element_size) +
+                                        " bytes) is larger than this library handles (" +
+                                        std::to_string(kMaxZeroAccessorBytes >> 20) + " MiB)");
     elementRange(ws, accessors[i], f, count, ptr);
     sparsePart(ws, accessors[i], f, count, ptr);
   }
