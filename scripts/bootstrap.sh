@@ -5,20 +5,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+. scripts/apt-install.sh
 # emscripten builds the WebAssembly decoder of web/; chromium runs web/'s browser tests.
 packages=(cmake g++ make libgtest-dev libdraco-dev nlohmann-json3-dev emscripten chromium)
-missing=()
-for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 # Node.js and npm (for the glTF validator) may come from elsewhere than Debian: only ask
 # apt for them when there are none.
-command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
-if [ ${#missing[@]} -gt 0 ]; then
-  as_root=()
-  [ "$(id -u)" -eq 0 ] || as_root=(sudo)
-  export DEBIAN_FRONTEND=noninteractive
-  "${as_root[@]}" apt-get update -q
-  "${as_root[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
+apt_install "${packages[@]}"
 
 build=${WAVEMESH_BUILD_DIR:-build}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
