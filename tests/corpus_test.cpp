@@ -253,6 +253,55 @@ INSTANTIATE_TEST_SUITE_P(Corpus, CorpusRoundTrip,
                          caseName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CorpusRoundTrip);
 
+// Issue 15: of 10 000 random small changes (1 to 8 flipped bits, or 1 to 4 bytes replaced)
+// to the 12-bit streams of fandisk, horse and bunny-34834, every one that changes the decoded
+// mesh must be reported as an error (the chunk checks), and none may crash or hang.
+TEST(Corpus, RandomDamageToStreamsIsReported) {
+  REQUIRE_CORPUS_OR_SKIP();
+  const std::vector<std::string> files = {"paper/fandisk.obj", "paper/horse.off", "classic/bunny-34834.off"};
+  uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto next = [&state] {  // splitmix64: the same sequence everywhere
+    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  int changed = 0, reported = 0;
+  for (size_t f = 0; f < files.size(); ++f) {
+    SCOPED_TRACE(files[f]);
+    Mesh mesh;
+    ASSERT_TRUE(readCorpusMesh(files[f], &mesh));
+    wavemesh::EncodeOptions options;
+    options.position_bits = 12;
+    std::vector<uint8_t> stream;
+    ASSERT_TRUE(isOk(wavemesh::encode(mesh, options, &stream)));
+    DecodedMesh reference;
+    ASSERT_TRUE(isOk(wavemesh::decode(stream.data(), stream.size(), &reference)));
+    const int trials = f + 1 < files.size() ? 3333 : 3334;
+    for (int t = 0; t < trials; ++t) {
+      std::vector<uint8_t> bytes = stream;
+      if (next() % 2 == 0) {
+        const int flips = 1 + static_cast<int>(next() % 8);
+        for (int i = 0; i < flips; ++i) bytes[next() % bytes.size()] ^= static_cast<uint8_t>(1u << (next() % 8));
+      } else {
+        const int replaced = 1 + static_cast<int>(next() % 4);
+        for (int i = 0; i < replaced; ++i) bytes[next() % bytes.size()] = static_cast<uint8_t>(next());
+      }
+      if (bytes == stream) continue;
+      ++changed;
+      DecodedMesh out;
+      const wavemesh::Status s = wavemesh::decode(bytes.data(), bytes.size(), &out);
+      if (!s.ok()) {
+        ++reported;
+        continue;
+      }
+      EXPECT_EQ(identicalMismatch(out, reference), "") << "trial " << t << ": a damaged stream decoded to another mesh";
+    }
+  }
+  std::printf("random damage: %d of %d changed streams reported as errors\n", reported, changed);
+  EXPECT_GT(changed, 9900);
+}
+
 // Effort 1 (the default) simplifies each level three ways and keeps the one estimated
 // cheapest; on meshes whose face-order simplification makes children far from the middle of
 // their edges it must pay (at 12 bits fandisk was 5.6 % and face 17 % smaller than with
