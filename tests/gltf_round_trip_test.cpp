@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -586,6 +587,29 @@ TEST(GltfCorpus, EncodingIsDeterministicAndIdempotent) {
   }
 }
 
+// The grid positions of the boundary vertices of `m` welded by position: ends of edges that
+// one triangle only has (degenerate edges left out).
+std::set<std::array<uint32_t, 3>> weldedBoundaryVertices(const wavemesh::DecodedMesh& m) {
+  std::map<std::array<uint32_t, 3>, uint32_t> ids;
+  std::vector<std::array<uint32_t, 3>> points;
+  auto id = [&](uint32_t v) {
+    const std::array<uint32_t, 3> p = {m.grid_positions[3 * v], m.grid_positions[3 * v + 1], m.grid_positions[3 * v + 2]};
+    auto [it, fresh] = ids.emplace(p, static_cast<uint32_t>(points.size()));
+    if (fresh) points.push_back(p);
+    return it->second;
+  };
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (size_t f = 0; f + 2 < m.mesh.indices.size(); f += 3)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = id(m.mesh.indices[f + k]), b = id(m.mesh.indices[f + (k + 1) % 3]);
+      if (a != b) ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  std::set<std::array<uint32_t, 3>> out;
+  for (const auto& [e, n] : edges)
+    if (n == 1) out.insert(points[e.first]), out.insert(points[e.second]);
+  return out;
+}
+
 // Each level's prefix of the stream, as a client fetching by byte ranges would get it,
 // decodes to the counts of the level index; a coarse level decodes to a consistent asset.
 TEST(GltfCorpus, LevelsByByteRanges) {
@@ -604,17 +628,24 @@ TEST(GltfCorpus, LevelsByByteRanges) {
         wavemesh::StreamDecoder decoder;
         size_t offset = 0;
         maxLevels = std::max(maxLevels, static_cast<int>(e["levels"].size()));
+        std::vector<wavemesh::DecodedMesh> levels;
         for (size_t k = 0; k < e["levels"].size(); ++k) {
           const size_t length = e["levels"][k]["byteLength"].get<size_t>();
           ASSERT_TRUE(decoder.feed(stream + offset, length).ok());
           offset += length;
           ASSERT_EQ(decoder.levelsDecoded(), static_cast<int>(k + 1));
-          wavemesh::DecodedMesh mesh;
-          ASSERT_TRUE(decoder.currentMesh(&mesh).ok());
-          EXPECT_EQ(mesh.mesh.vertexCount(), e["levels"][k]["vertices"].get<size_t>());
-          EXPECT_EQ(mesh.mesh.triangleCount(), e["levels"][k]["triangles"].get<size_t>());
+          levels.emplace_back();
+          ASSERT_TRUE(decoder.currentMesh(&levels.back()).ok());
+          EXPECT_EQ(levels.back().mesh.vertexCount(), e["levels"][k]["vertices"].get<size_t>());
+          EXPECT_EQ(levels.back().mesh.triangleCount(), e["levels"][k]["triangles"].get<size_t>());
         }
         EXPECT_TRUE(decoder.complete());
+        // No cracks: welded by position, a level's boundary lies on the full mesh's boundary
+        // (every boundary vertex of a level is a boundary vertex of the full mesh).
+        const std::set<std::array<uint32_t, 3>> fullBoundary = weldedBoundaryVertices(levels.back());
+        for (size_t k = 0; k + 1 < levels.size(); ++k)
+          for (const auto& v : weldedBoundaryVertices(levels[k]))
+            ASSERT_TRUE(fullBoundary.count(v)) << "level " << k << " has a boundary vertex the full mesh has not";
       }
     }
     for (int level : {0, maxLevels / 2}) {
