@@ -21,6 +21,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gltf_test_util.h"
@@ -564,6 +565,193 @@ TEST(GltfCorpus, RoundTripWithoutFallback) {
 TEST(GltfCorpus, RoundTripWithFallback) {
   REQUIRE_GLTF_CORPUS_OR_SKIP();
   for (const std::string& path : assetsIn(corpusGltfDir(), true)) checkRoundTrip(path, true);
+}
+
+// ---- The default quantization, checked by this file's own arithmetic -------------------
+
+// How spec/EXT_wavemesh_compression ("Quantization") stores an attribute at the default bits:
+// 'e' exactly, 'g' on a grid of `bits`, 'o' octahedral, 'w' as weights.
+std::pair<char, int> quantizationOf(const std::string& semantic, bool target, const Elements& e, size_t weightSets) {
+  if (e.component_type != 5126) return {'e', 0};
+  auto starts = [&](const char* prefix) { return semantic.rfind(prefix, 0) == 0; };
+  if (target) {
+    if (semantic == "NORMAL" || semantic == "TANGENT") return {'g', 10};
+    if (starts("TEXCOORD_")) return {'g', 12};
+    if (starts("COLOR_")) return {'g', 8};
+    return {'g', 12};
+  }
+  if ((semantic == "NORMAL" && e.type == "VEC3") || (semantic == "TANGENT" && e.type == "VEC4")) return {'o', 10};
+  if (starts("TEXCOORD_")) return {'g', 12};
+  if (starts("COLOR_")) return {'g', 8};
+  if (starts("WEIGHTS_") && weightSets == 1 && e.type != "SCALAR") return {'w', 12};
+  return {'g', 12};
+}
+
+// The decoded values of a grid attribute (spec 8.1): origin at the minimum over the vertices
+// the triangles use, one step = largest extent / (2^bits - 1), float32 dequantization.
+std::vector<float> gridExpected(const Elements& e, const std::vector<uint32_t>& triangles, int bits) {
+  const int n = static_cast<int>(e.element_size / 4);
+  std::vector<double> lo(n, INFINITY), hi(n, -INFINITY);
+  auto at = [&](size_t v, int c) { float x; std::memcpy(&x, e.element(v) + 4 * c, 4); return static_cast<double>(x); };
+  for (uint32_t v : triangles)
+    for (int c = 0; c < n; ++c) lo[c] = std::min(lo[c], at(v, c)), hi[c] = std::max(hi[c], at(v, c));
+  double range = 0;
+  for (int c = 0; c < n; ++c) range = std::max(range, hi[c] - lo[c]);
+  const double maxq = std::ldexp(1.0, bits) - 1;
+  const float step = static_cast<float>(range > 0 ? range / maxq : 0.0);
+  std::vector<float> out(e.count * n, 0.0f);
+  for (size_t v = 0; v < e.count; ++v)
+    for (int c = 0; c < n; ++c) {
+      if (!std::isfinite(lo[c])) continue;
+      const double q = range > 0 ? std::min(maxq, std::max(0.0, std::floor((at(v, c) - lo[c]) * (maxq / range) + 0.5))) : 0.0;
+      out[v * n + c] = static_cast<float>(lo[c]) + static_cast<float>(q) * step;
+    }
+  return out;
+}
+
+// The decoded value of an octahedral attribute (spec 8.1): the vector's octahedral
+// coordinates at `bits` (double arithmetic), turned back into a unit vector in float32
+// arithmetic; a 4th component (tangent w) becomes its sign, +1 or -1.
+std::vector<float> octahedralExpected(const Elements& e, int bits) {
+  const int n = static_cast<int>(e.element_size / 4);
+  std::vector<float> out(e.count * n, 0.0f);
+  const double maxq = std::ldexp(1.0, bits) - 1;
+  for (size_t v = 0; v < e.count; ++v) {
+    float in[4];
+    std::memcpy(in, e.element(v), 4 * n);
+    double x = in[0], y = in[1], z = in[2];
+    const double l = std::fabs(x) + std::fabs(y) + std::fabs(z);
+    if (!(l > 0) || !std::isfinite(l)) {
+      x = 0, y = 0, z = 1;
+    } else {
+      x /= l, y /= l, z /= l;
+    }
+    if (z < 0) {
+      const double fx = (1 - std::fabs(y)) * (x < 0 ? -1 : 1), fy = (1 - std::fabs(x)) * (y < 0 ? -1 : 1);
+      x = fx, y = fy;
+    }
+    const double u = std::min(maxq, std::max(0.0, std::floor((x * 0.5 + 0.5) * maxq + 0.5)));
+    const double w = std::min(maxq, std::max(0.0, std::floor((y * 0.5 + 0.5) * maxq + 0.5)));
+    const float m = static_cast<float>(maxq);
+    float a = static_cast<float>(u) / m * 2.0f - 1.0f, b = static_cast<float>(w) / m * 2.0f - 1.0f;
+    const float c = 1.0f - std::fabs(a) - std::fabs(b);
+    if (c < 0.0f) {
+      const float fa = (1.0f - std::fabs(b)) * (a < 0.0f ? -1.0f : 1.0f), fb = (1.0f - std::fabs(a)) * (b < 0.0f ? -1.0f : 1.0f);
+      a = fa, b = fb;
+    }
+    const float len = std::sqrt(a * a + b * b + c * c);
+    out[v * n] = a / len, out[v * n + 1] = b / len, out[v * n + 2] = c / len;
+    if (n == 4) out[v * n + 3] = in[3] < 0 ? -1.0f : 1.0f;
+  }
+  return out;
+}
+
+// "" when `got` (decoded from the default encoding of `want`) has, per primitive, `want`'s
+// triangles with every corner's position on the grid and every attribute as the spec's
+// quantization gives it: exact, grid and octahedral attributes bit for bit, weights within
+// a step and summing to 1.
+std::string quantizedMismatch(const gltf::Asset& want, const gltf::Asset& got) {
+  const Json& wm = want.json.value("meshes", Json::array());
+  for (size_t m = 0; m < wm.size(); ++m)
+    for (size_t pi = 0; pi < wm[m]["primitives"].size(); ++pi) {
+      const Json& wp = wm[m]["primitives"][pi];
+      const Json& gp = got.json["meshes"][m]["primitives"][pi];
+      if (wp.value("mode", 4) < 4) continue;
+      const std::string ptr = pointerOf(m, pi);
+      const Elements pw = readAccessor(want, wp["attributes"]["POSITION"].get<size_t>());
+      const Elements pg = readAccessor(got, gp["attributes"]["POSITION"].get<size_t>());
+      const std::vector<uint32_t> wt = trianglesOf(indexValues(want, wp, pw.count), wp.value("mode", 4));
+      const std::vector<uint32_t> gt = trianglesOf(indexValues(got, gp, pg.count), 4);
+      if (wt.empty()) continue;
+      const Grid grid = gridOf(positionsOf(pw), wt, kBits);
+      const std::vector<double> wxyz = positionsOf(pw), gxyz = positionsOf(pg);
+      size_t weightSets = 0;
+      for (auto& [s, i] : wp["attributes"].items()) weightSets += s.rfind("WEIGHTS_", 0) == 0;
+      struct Attr {
+        std::string label;
+        char kind;
+        int bits;
+        Elements in, out;
+        std::vector<float> grid;
+      };
+      std::vector<Attr> attrs;
+      const auto wa = vertexAccessors(wp), ga = vertexAccessors(gp);
+      for (size_t k = 0; k < wa.size(); ++k) {
+        Attr a{wa[k].first, 'e', 0, readAccessor(want, wa[k].second), readAccessor(got, ga[k].second), {}};
+        const bool target = a.label.rfind("target", 0) == 0;
+        const std::string semantic = target ? a.label.substr(a.label.find('/') + 1) : a.label;
+        std::tie(a.kind, a.bits) = quantizationOf(semantic, target, a.in, weightSets);
+        if (a.kind == 'g') a.grid = gridExpected(a.in, wt, a.bits);
+        if (a.kind == 'o') a.grid = octahedralExpected(a.in, a.bits);
+        attrs.push_back(std::move(a));
+      }
+      auto key = [&](bool input, uint32_t v) {
+        std::vector<uint8_t> c;
+        const std::vector<double>& xyz = input ? wxyz : gxyz;
+        for (int ax = 0; ax < 3; ++ax) {
+          const uint32_t q = grid.q(xyz[3 * v + ax], ax);
+          c.insert(c.end(), reinterpret_cast<const uint8_t*>(&q), reinterpret_cast<const uint8_t*>(&q) + 4);
+        }
+        for (const Attr& a : attrs) {
+          if (a.kind == 'e') {
+            const Elements& e = input ? a.in : a.out;
+            c.insert(c.end(), e.element(v), e.element(v) + e.element_size);
+          } else if (a.kind == 'g' || a.kind == 'o') {
+            const uint8_t* b = input ? reinterpret_cast<const uint8_t*>(&a.grid[v * (a.in.element_size / 4)]) : a.out.element(v);
+            c.insert(c.end(), b, b + a.in.element_size);
+          }
+        }
+        return c;
+      };
+      using Tri = std::pair<std::array<std::vector<uint8_t>, 3>, std::array<uint32_t, 3>>;
+      auto sorted = [&](bool input, const std::vector<uint32_t>& t) {
+        std::vector<Tri> out;
+        for (size_t f = 0; f + 2 < t.size(); f += 3) {
+          Tri x{{key(input, t[f]), key(input, t[f + 1]), key(input, t[f + 2])}, {t[f], t[f + 1], t[f + 2]}};
+          Tri best = x;
+          for (int r = 1; r < 3; ++r) {
+            Tri y{{x.first[r], x.first[(r + 1) % 3], x.first[(r + 2) % 3]}, {x.second[r], x.second[(r + 1) % 3], x.second[(r + 2) % 3]}};
+            if (y.first < best.first) best = y;
+          }
+          out.push_back(best);
+        }
+        std::sort(out.begin(), out.end(), [](const Tri& a, const Tri& b) { return a.first < b.first; });
+        return out;
+      };
+      const std::vector<Tri> a = sorted(true, wt), b = sorted(false, gt);
+      if (a.size() != b.size()) return ptr + ": " + std::to_string(b.size()) + " triangles instead of " + std::to_string(a.size());
+      for (size_t i = 0; i < a.size(); ++i) {
+        if (a[i].first != b[i].first) return ptr + ": the triangles (grid positions, exact, grid and octahedral attributes) differ";
+        for (int c = 0; c < 3; ++c)
+          for (const Attr& at : attrs) {
+            const uint32_t vi = a[i].second[c], vo = b[i].second[c];
+            auto f = [](const Elements& e, uint32_t v, int k) { float x; std::memcpy(&x, e.element(v) + 4 * k, 4); return static_cast<double>(x); };
+            if (at.kind == 'w') {
+              double sum = 0, insum = 0;
+              const int n = static_cast<int>(at.in.element_size / 4);
+              for (int k = 0; k < n; ++k) insum += std::max(0.0, f(at.in, vi, k));
+              for (int k = 0; k < n; ++k) {
+                sum += f(at.out, vo, k);
+                if (insum > 0 && std::fabs(std::max(0.0, f(at.in, vi, k)) / insum - f(at.out, vo, k)) > 1.0 / (std::ldexp(1.0, at.bits) - 1))
+                  return ptr + ": " + at.label + " is off by more than a step";
+              }
+              if (std::fabs(sum - 1) > 1e-6) return ptr + ": " + at.label + " does not sum to 1";
+            }
+          }
+      }
+    }
+  return "";
+}
+
+TEST(GltfCorpus, DefaultQuantizationIsTheSpecsGrid) {
+  REQUIRE_GLTF_CORPUS_OR_SKIP();
+  for (const std::string& path : assetsIn(corpusGltfDir(), true)) {
+    SCOPED_TRACE(path);
+    const gltf::Asset input = decoded(readOrDie(path));
+    gltf::Asset encoded = input;
+    ASSERT_TRUE(gltf::encodeAsset(&encoded, {}).ok());
+    EXPECT_EQ(quantizedMismatch(input, decoded(encoded)), "");
+  }
 }
 
 // Encoding twice gives the same bytes; encoding an encoded asset again gives it back.
