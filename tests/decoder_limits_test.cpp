@@ -22,20 +22,38 @@ void note(size_t n) {
 }
 }  // namespace
 
-void* operator new(size_t n) {
+// Every non-aligned form, so that no allocation of another form meets these deletes (the
+// sanitizers' runtime provides the others, with their own bookkeeping).
+namespace {
+void* allocate(size_t n) {
   void* p = std::malloc(n + 16);
-  if (!p) throw std::bad_alloc();
+  if (!p) return nullptr;
   *static_cast<size_t*>(p) = n;
   note(n);
   return static_cast<char*>(p) + 16;
 }
-void operator delete(void* p) noexcept {
+void release(void* p) {
   if (!p) return;
   char* base = static_cast<char*>(p) - 16;
   gLive.fetch_sub(*reinterpret_cast<size_t*>(base));
   std::free(base);
 }
-void operator delete(void* p, size_t) noexcept { operator delete(p); }
+}  // namespace
+
+void* operator new(size_t n) {
+  void* p = allocate(n);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+void* operator new[](size_t n) { return operator new(n); }
+void* operator new(size_t n, const std::nothrow_t&) noexcept { return allocate(n); }
+void* operator new[](size_t n, const std::nothrow_t&) noexcept { return allocate(n); }
+void operator delete(void* p) noexcept { release(p); }
+void operator delete[](void* p) noexcept { release(p); }
+void operator delete(void* p, size_t) noexcept { release(p); }
+void operator delete[](void* p, size_t) noexcept { release(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { release(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
 
 namespace {
 

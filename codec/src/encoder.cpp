@@ -442,13 +442,14 @@ bool matchCornerWedges(const WeldedInput& in, const std::vector<uint32_t>& welde
     const int rd = rotation(d);
     auto range = byKey.equal_range(key(d, rd));
     bool found = false;
-    for (auto it = range.first; it != range.second && !found; ++it) {
+    for (auto it = range.first; it != range.second; ++it) {
       const uint32_t* t = &in.triangles[3 * size_t{it->second}];
       const int rt = rotation(t);
       if (t[rt] != d[rd] || t[(rt + 1) % 3] != d[(rd + 1) % 3] || t[(rt + 2) % 3] != d[(rd + 2) % 3]) continue;
       for (int k = 0; k < 3; ++k) (*local)[f + (rd + k) % 3] = in.wedgeOfCorner[3 * size_t{it->second} + (rt + k) % 3];
-      byKey.erase(it);
+      byKey.erase(it);  // invalidates `it`: leave the loop at once
       found = true;
+      break;
     }
     if (!found) return false;
   }
