@@ -71,7 +71,14 @@ int parentTuples(const AttributeChannels& ac, const WedgeTable& t, const Parents
     while (i >= 0 && ++digit[i] == t.count[p.id[i]]) digit[i--] = 0;
     if (i < 0) break;
   }
-  std::stable_sort(all, all + n, [](const Tuple& a, const Tuple& b) { return a.distance < b.distance; });
+  // A stable insertion sort: at most 64 entries, usually 1, and no allocation (std::stable_sort
+  // takes a temporary buffer from the heap on every call).
+  for (int i = 1; i < n; ++i) {
+    const Tuple x = all[i];
+    int k = i;
+    for (; k > 0 && all[k - 1].distance > x.distance; --k) all[k] = all[k - 1];
+    all[k] = x;
+  }
   n = std::min(n, kMaxTuples);
   std::copy(all, all + n, out);
   return n;
