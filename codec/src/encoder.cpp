@@ -403,7 +403,9 @@ WeldedInput weldInput(const Mesh& mesh, const std::vector<uint32_t>& q, const st
     if (!used[v]) continue;
     std::vector<uint32_t>& r = in.reps[welded[v]];
     uint32_t k = 0;
-    while (k < r.size() && std::memcmp(&channels[size_t{r[k]} * C], &channels[v * C], sizeof(int32_t) * C) != 0) ++k;
+    // data() + offset, not &channels[i], and no memcmp of 0 bytes: without attributes the
+    // vector is empty (its data() may be null).
+    while (k < r.size() && C > 0 && std::memcmp(channels.data() + size_t{r[k]} * C, channels.data() + v * C, sizeof(int32_t) * C) != 0) ++k;
     if (k == r.size()) r.push_back(static_cast<uint32_t>(v));
     wedgeOfVertex[v] = k;
   }
@@ -647,7 +649,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
       if (v < decoded && owner[v] != v) return addCopy(&table, v, owner[v]);
       const std::vector<uint32_t>& reps = welded.reps[weldedOf(v)];
       values.clear();
-      for (uint32_t r : reps) values.insert(values.end(), &inputChannels[size_t{r} * C], &inputChannels[size_t{r} * C] + C);
+      for (uint32_t r : reps) values.insert(values.end(), inputChannels.data() + size_t{r} * C, inputChannels.data() + size_t{r} * C + C);
       encodeVertexWedges(rc, models, channels, &table, v, p, g, values.data(), static_cast<uint32_t>(reps.size()));
     };
     const size_t levelCount = written.chunks.size();
