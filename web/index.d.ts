@@ -125,3 +125,63 @@ export declare function decode(data: Bytes, options?: DecodeOptions): Promise<De
 export declare function readInfo(data: Bytes): Promise<StreamInfo>;
 /** An incremental decoder on the shared module. */
 export declare function createStreamDecoder(): Promise<StreamDecoder>;
+
+// ---- the encoder (dist/wavemesh_encoder.*, loaded on first use) ----
+
+/** How the stream stores an attribute (wavemesh::AttributeQuantization). */
+export declare const Quantization: { readonly EXACT: 0; readonly GRID: 1; readonly OCTAHEDRAL: 2; readonly WEIGHTS: 3 };
+export type QuantizationValue = (typeof Quantization)[keyof typeof Quantization];
+
+export interface EncodeAttribute {
+  /** The stream id (kept in the stream; ids must be distinct). */
+  id: number;
+  componentType: ComponentType;
+  /** 1..4 */
+  components: number;
+  normalized?: boolean;
+  /** Default EXACT. GRID: float components on a grid (bits 1..24); OCTAHEDRAL: unit vectors (bits 2..16); WEIGHTS: skin weights (bits 2..16). */
+  quantization?: QuantizationValue;
+  bits?: number;
+  /** vertexCount * components values, of the typed array type of componentType. */
+  array: AttributeArray;
+}
+
+export interface EncodeMesh {
+  /** xyz per vertex. */
+  positions: Float32Array;
+  /** Three vertex indices per triangle. */
+  indices: Uint32Array | ArrayLike<number>;
+  attributes?: EncodeAttribute[];
+}
+
+export interface EncodeOptions {
+  /** Bits per coordinate of the position grid, 8..24 (default 14). */
+  positionBits?: number;
+  /** Weld vertices on the same grid point (default true, as gltf-transcode does). */
+  weld?: boolean;
+}
+
+export interface EncodedLevel {
+  /** Bytes of the level's chunk (level 0: header + base chunk). */
+  byteLength: number;
+  vertices: number;
+  triangles: number;
+}
+
+export interface EncodedStream {
+  bytes: Uint8Array;
+  levels: EncodedLevel[];
+}
+
+/** The encoder module: encodes, and decodes like WavemeshModule. */
+export declare class WavemeshEncoderModule extends WavemeshModule {
+  /** Throws WavemeshError (INVALID_ARGUMENT for bad input, with the codec's message). */
+  encode(mesh: EncodeMesh, options?: EncodeOptions): EncodedStream;
+}
+
+/** A new encoder module instance. */
+export declare function createEncoderModule(options?: { wasmBinary?: Uint8Array | ArrayBuffer }): Promise<WavemeshEncoderModule>;
+/** The shared encoder instance (replaced after a failure). */
+export declare function getEncoderModule(): Promise<WavemeshEncoderModule>;
+/** Encodes a triangle mesh. */
+export declare function encode(mesh: EncodeMesh, options?: EncodeOptions): Promise<EncodedStream>;

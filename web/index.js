@@ -54,3 +54,45 @@ export async function readInfo(data) {
 export async function createStreamDecoder() {
   return (await getModule()).createStreamDecoder();
 }
+
+// ---- the encoder (a module of its own, dist/wavemesh_encoder.*, loaded on first use) ----
+
+const encoderWasmUrl = new URL('./dist/wavemesh_encoder.wasm', import.meta.url);
+let encoderBinary = null;
+let sharedEncoder = null;
+
+async function loadEncoderBinary() {
+  if (isNode) {
+    const { readFile } = await import('node:fs/promises');
+    return new Uint8Array(await readFile(encoderWasmUrl));
+  }
+  const response = await fetch(encoderWasmUrl);
+  if (!response.ok) throw new WavemeshError(StatusCode.INTERNAL, `cannot fetch ${encoderWasmUrl}: HTTP ${response.status}`);
+  return new Uint8Array(await response.arrayBuffer());
+}
+
+/** A new instance of the encoder module (it decodes too). */
+export async function createEncoderModule({ wasmBinary } = {}) {
+  const [{ default: factory }, { WavemeshEncoderModule }] = await Promise.all([
+    import('./dist/wavemesh_encoder.mjs'), import('./src/encoder.js')]);
+  if (!wasmBinary) wasmBinary = encoderBinary ??= await loadEncoderBinary();
+  return WavemeshEncoderModule.create(factory, wasmBinary);
+}
+
+/** The encoder module encode() uses; replaced after a trap. */
+export async function getEncoderModule() {
+  if (!sharedEncoder || (await sharedEncoder).dead) sharedEncoder = createEncoderModule();
+  try {
+    return await sharedEncoder;
+  } catch (e) {
+    sharedEncoder = null;
+    throw e;
+  }
+}
+
+/** Encodes a triangle mesh into a stream: { bytes, levels: [{ byteLength, vertices, triangles }] }. */
+export async function encode(mesh, options) {
+  return (await getEncoderModule()).encode(mesh, options);
+}
+
+export { Quantization } from './src/encoder.js';
