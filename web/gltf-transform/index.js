@@ -233,7 +233,10 @@ export class EXTWavemeshCompression extends Extension {
       } catch (e) {
         throw fail(`${where}: the stream in buffer view ${ext.bufferView} does not decode: ${e.message}`);
       }
-      if (Array.isArray(ext.levels) && ext.levels.length !== mesh.levelCount)
+      if (mesh.level + 1 !== mesh.levelCount)
+        throw fail(`${where}: the stream in buffer view ${ext.bufferView} is truncated: ${mesh.level + 1} of ${mesh.levelCount} levels are complete`);
+      if (!Array.isArray(ext.levels)) throw fail(`${where}/levels must be an array`);
+      if (ext.levels.length !== mesh.levelCount)
         throw fail(`${where}/levels has ${ext.levels.length} entries, the stream ${mesh.levelCount} levels`);
       decoded.set(ext.bufferView, mesh);
     }
@@ -532,6 +535,10 @@ export function wavemesh(options = {}) {
   const o = checkWavemeshOptions(options);
   return async function wavemesh(document) {
     const encoder = await getEncoderModule();
+    // The primitives get this extension instead (gltf-transcode encode decodes Draco input too).
+    for (const extension of document.getRoot().listExtensionsUsed()) {
+      if (extension.extensionName === 'KHR_draco_mesh_compression') extension.dispose();
+    }
     document.createExtension(EXTWavemeshCompression)
       .setRequired(!o.fallback)
       .setEncoderOptions(o)
