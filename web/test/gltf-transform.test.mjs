@@ -279,6 +279,33 @@ describe('EXTWavemeshCompression errors', () => {
   });
 });
 
+describe('the gltf-transform CLI with gltf-transform/config.mjs', { skip: !haveTranscoder && 'gltf-transcode is not built' }, () => {
+  const cli = join(repo, 'web', 'node_modules', '@gltf-transform', 'cli', 'bin', 'cli.js');
+  const config = join(repo, 'web', 'gltf-transform', 'config.mjs');
+  const run = (...args) => spawnSync(process.execPath, [cli, ...args, '--config', config], { encoding: 'utf8' });
+
+  test('the wavemesh command writes the streams gltf-transcode encode writes', () => {
+    const input = join(repo, 'samples', 'gltf', 'morph-blob.glb');
+    const out = join(dir, 'cli.glb');
+    const native = join(dir, 'cli-native.glb');
+    let r = run('wavemesh', input, out, '--position-bits', '12', '--normal-bits', '0');
+    assert.equal(r.status, 0, r.stdout + r.stderr);
+    transcode('encode', input, native, '--position-bits', '12', '--normal-bits', '0');
+    const a = streams(out).list;
+    const b = streams(native).list;
+    assert.equal(a.length, 1);
+    assert.ok(a[0].bytes.equals(b[0].bytes), 'the stream bytes differ');
+    assert.ok(streams(out).json.extensionsRequired.includes(NAME));
+    // Any command reads the extension: copy decodes and writes it again, here with fallback.
+    r = run('copy', out, join(dir, 'cli-copy.glb'));
+    assert.equal(r.status, 0, r.stdout + r.stderr);
+    assert.ok(streams(join(dir, 'cli-copy.glb')).list[0], 'copy keeps the extension');
+    r = run('wavemesh', input, join(dir, 'cli-bad.glb'), '--position-bits', '30');
+    assert.notEqual(r.status, 0);
+    assert.match(r.stdout + r.stderr, /positionBits must be 8\.\.24, not 30/);
+  });
+});
+
 describe('glTF-Transform against gltf-transcode', { skip: !haveTranscoder && 'gltf-transcode is not built' }, () => {
   assets.forEach((input, i) => {
     const name = stem(input, i);
