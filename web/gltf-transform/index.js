@@ -266,6 +266,10 @@ export class EXTWavemeshCompression extends Extension {
     };
     set(primDef.attributes.POSITION, mesh.positions, 'POSITION');
     if (accessorDef(primDef.indices, 'indices').type !== 'SCALAR') throw fail(`${where}: the indices accessor is not SCALAR`);
+    const indexType = accessorDef(primDef.indices, 'indices').componentType;
+    const largest = { [UNSIGNED_BYTE]: 0xff, [UNSIGNED_SHORT]: 0xffff, [UNSIGNED_INT]: 0xffffffff }[indexType];
+    if (largest === undefined) throw fail(`${where}: the indices accessor has componentType ${indexType}, not an unsigned integer type`);
+    if (mesh.vertexCount - 1 > largest) throw fail(`${where}: ${mesh.vertexCount} vertices do not fit the indices accessor's componentType ${indexType}`);
     set(primDef.indices, mesh.indices, 'indices');
     for (const [semantic, id] of Object.entries(ext.attributes)) {
       if (semantic === 'POSITION') continue;
