@@ -22,7 +22,10 @@ import { ALL_EXTENSIONS } from '@gltf-transform/extensions';
 import { dedup, prune, resample } from '@gltf-transform/functions';
 import draco3d from 'draco3d';
 
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+
 import { decode, encode, Quantization, WavemeshError } from '../index.js';
+import { WavemeshExtension } from '../three/index.js';
 import { EXTWavemeshCompression, wavemesh, wavemeshDependencies } from '../gltf-transform/index.js';
 import { transcoder } from '../demo/prepare.mjs';
 import { readGltf } from './gltf-read.mjs';
@@ -304,6 +307,36 @@ describe('the gltf-transform CLI with gltf-transform/config.mjs', { skip: !haveT
     assert.notEqual(r.status, 0);
     assert.match(r.stdout + r.stderr, /positionBits must be 8\.\.24, not 30/);
   });
+});
+
+describe('the three.js plugin loads what the extension writes', () => {
+  // GLTFLoader's FileLoader (data URIs) reports progress with ProgressEvent, which Node lacks.
+  globalThis.ProgressEvent ??= class ProgressEvent extends Event {
+    constructor(type, init = {}) {
+      super(type);
+      Object.assign(this, { lengthComputable: false, loaded: 0, total: 0, ...init });
+    }
+  };
+  for (const name of ['morph-blob.glb', 'uv-sphere.gltf']) {
+    test(name, async () => {
+      const doc = await plain.read(join(repo, 'samples', 'gltf', name));
+      await doc.transform(wavemesh());
+      const glb = await io.writeBinary(doc);
+      const loader = new GLTFLoader();
+      let plugin;
+      loader.register((parser) => (plugin = new WavemeshExtension(parser, { worker: false })));
+      const gltf = await loader.parseAsync(glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength), '');
+      await plugin.whenComplete();
+      let mesh;
+      gltf.scene.traverse((o) => { if (o.isMesh) mesh = o; });
+      const ext = streams(await (async () => { const f = join(dir, `three-${name}.glb`); await io.write(f, doc); return f; })());
+      const decoded = await decode(ext.list[0].bytes);
+      assert.deepEqual(Array.from(mesh.geometry.attributes.position.array), Array.from(decoded.positions));
+      assert.deepEqual(Array.from(mesh.geometry.index.array), Array.from(decoded.indices));
+      const normal = decoded.attributes.find((a) => a.id === ext.list[0].ext.attributes.NORMAL);
+      assert.deepEqual(Array.from(mesh.geometry.attributes.normal.array), Array.from(normal.array));
+    });
+  }
 });
 
 describe('glTF-Transform against gltf-transcode', { skip: !haveTranscoder && 'gltf-transcode is not built' }, () => {
