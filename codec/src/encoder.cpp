@@ -430,30 +430,37 @@ bool matchCornerWedges(const WeldedInput& in, const std::vector<uint32_t>& welde
     }
     return r;
   };
-  auto key = [](const uint32_t* t, int r) {
-    return (uint64_t{t[r]} * 0x9E3779B97F4A7C15ull) ^ (uint64_t{t[(r + 1) % 3]} * 0xC2B2AE3D27D4EB4Full) ^
-           (uint64_t{t[(r + 2) % 3]} * 0x165667B19E3779F9ull);
+  // Input triangles sorted by their rotated ids (ties by index), each group of equal ones
+  // handed out in index order: the same choice on every platform (a hash map's order of
+  // equal keys is its library's).
+  struct Entry {
+    uint32_t v[3];
+    uint32_t t;
+    bool operator<(const Entry& o) const {
+      return v[0] != o.v[0] ? v[0] < o.v[0] : v[1] != o.v[1] ? v[1] < o.v[1] : v[2] != o.v[2] ? v[2] < o.v[2] : t < o.t;
+    }
+  };
+  auto entryOf = [&rotation](const uint32_t* tri, uint32_t t) {
+    const int r = rotation(tri);
+    return Entry{{tri[r], tri[(r + 1) % 3], tri[(r + 2) % 3]}, t};
   };
   const size_t count = in.triangles.size() / 3;
-  std::unordered_multimap<uint64_t, uint32_t> byKey;
-  byKey.reserve(count);
-  for (size_t t = 0; t < count; ++t) byKey.emplace(key(&in.triangles[3 * t], rotation(&in.triangles[3 * t])), static_cast<uint32_t>(t));
+  std::vector<Entry> entries(count);
+  for (size_t t = 0; t < count; ++t) entries[t] = entryOf(&in.triangles[3 * t], static_cast<uint32_t>(t));
+  std::sort(entries.begin(), entries.end());
+  std::vector<uint32_t> taken(count, 0);  // per group start: entries handed out
   local->resize(welded.size());
   for (size_t f = 0; f + 2 < welded.size(); f += 3) {
     const uint32_t* d = &welded[f];
     const int rd = rotation(d);
-    auto range = byKey.equal_range(key(d, rd));
-    bool found = false;
-    for (auto it = range.first; it != range.second; ++it) {
-      const uint32_t* t = &in.triangles[3 * size_t{it->second}];
-      const int rt = rotation(t);
-      if (t[rt] != d[rd] || t[(rt + 1) % 3] != d[(rd + 1) % 3] || t[(rt + 2) % 3] != d[(rd + 2) % 3]) continue;
-      for (int k = 0; k < 3; ++k) (*local)[f + (rd + k) % 3] = in.wedgeOfCorner[3 * size_t{it->second} + (rt + k) % 3];
-      byKey.erase(it);  // invalidates `it`: leave the loop at once
-      found = true;
-      break;
-    }
-    if (!found) return false;
+    const Entry want = entryOf(d, 0);
+    const size_t lo = static_cast<size_t>(std::lower_bound(entries.begin(), entries.end(), want) - entries.begin());
+    const size_t at = lo + (lo < count ? taken[lo] : 0);
+    if (at >= count || !std::equal(want.v, want.v + 3, entries[at].v)) return false;
+    ++taken[lo];
+    const uint32_t t = entries[at].t;
+    const int rt = rotation(&in.triangles[3 * size_t{t}]);
+    for (int k = 0; k < 3; ++k) (*local)[f + (rd + k) % 3] = in.wedgeOfCorner[3 * size_t{t} + (rt + k) % 3];
   }
   return true;
 }

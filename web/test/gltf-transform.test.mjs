@@ -118,40 +118,6 @@ function assertSamePrimitives(actual, expected, what) {
   }
 }
 
-// Decoded meshes equal up to the order of vertices and triangles (a triangle keeps its
-// orientation: its corners are rotated, not reordered): the vertex records (every attribute
-// and target value) as a sorted list, and the triangles as sorted lists of records.
-function assertSameUpToOrder(actual, expected, what) {
-  const canonical = (p) => {
-    const hex = (a, n, i) => Buffer.from(a.buffer, a.byteOffset + i * n * a.BYTES_PER_ELEMENT, n * a.BYTES_PER_ELEMENT).toString('hex');
-    const columns = [];
-    for (const s of Object.keys(p.attributes).sort()) {
-      const a = p.attributes[s].array;
-      columns.push([a, { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4 }[p.attributes[s].type]]);
-    }
-    const n = p.attributes.POSITION.array.length / 3;
-    for (const t of p.targets) for (const s of Object.keys(t).sort()) columns.push([t[s], t[s].length / n]);
-    const keys = Array.from({ length: n }, (_, i) => columns.map(([a, c]) => hex(a, c, i)).join('|'));
-    const triangles = [];
-    for (let i = 0; i < p.indices.length; i += 3) {
-      const k = [keys[p.indices[i]], keys[p.indices[i + 1]], keys[p.indices[i + 2]]];
-      const r = k.indexOf([...k].sort()[0]);
-      triangles.push([k[r], k[(r + 1) % 3], k[(r + 2) % 3]].join(' '));
-    }
-    return { vertices: [...keys].sort(), triangles: triangles.sort() };
-  };
-  assert.equal(actual.length, expected.length, `${what}: primitive count`);
-  for (let i = 0; i < actual.length; i++) {
-    assert.deepEqual(Object.keys(actual[i].attributes).sort(), Object.keys(expected[i].attributes).sort(), `${what} ${expected[i].where}: semantics`);
-    const a = canonical(actual[i]);
-    const e = canonical(expected[i]);
-    assert.equal(a.vertices.length, e.vertices.length, `${what} ${expected[i].where}: vertex count`);
-    assert.ok(a.vertices.every((k, j) => k === e.vertices[j]), `${what} ${expected[i].where}: the vertices differ`);
-    assert.equal(a.triangles.length, e.triangles.length, `${what} ${expected[i].where}: triangle count`);
-    assert.ok(a.triangles.every((k, j) => k === e.triangles[j]), `${what} ${expected[i].where}: the triangles differ`);
-  }
-}
-
 // The streams of a .glb / .gltf gltf-transcode or this extension wrote, primitive by primitive.
 function streams(path) {
   const g = readGltf(path);
@@ -390,14 +356,10 @@ describe('glTF-Transform against gltf-transcode', { skip: !haveTranscoder && 'gl
       transcode('decode', native, nativeDecoded);
       const ours = primitives(await plain.read(jsDecoded));
       const theirs = primitives(await plain.read(nativeDecoded));
-      if (!different.length) {
-        assertSamePrimitives(ours, theirs, label);
-      } else {
-        // The WebAssembly build (libc++) can order equal keys differently from the native one
-        // (libstdc++), which changes the levels but not the lossless mesh.
-        t.diagnostic(`streams not byte-identical to gltf-transcode's: ${different.join('; ')}; the decoded meshes are compared up to vertex and triangle order`);
-        assertSameUpToOrder(ours, theirs, label);
-      }
+      // The encoder makes the same choices in every build (WebAssembly with libc++, native
+      // with libstdc++): the streams must be the native ones byte for byte.
+      assert.deepEqual(different, [], `streams not byte-identical to gltf-transcode's`);
+      assertSamePrimitives(ours, theirs, label);
     });
 
     test(`(c) prune, dedup, resample, wavemesh: no validator error the input lacks: ${label}`, async (t) => {
