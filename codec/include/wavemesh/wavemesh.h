@@ -164,9 +164,12 @@ struct DecodedMesh {
 
 // Encodes `mesh` into `out` (replaced). Any triangle list is accepted: several components,
 // boundaries, any genus, non-manifold edges and vertices, degenerate and duplicate triangles.
-// Vertices that no triangle references are dropped. Fails on non-finite coordinates, on an
-// index out of range, on an empty triangle list and on options out of range.
-// `info`, when given, receives the figures of the stream written.
+// Vertices that no triangle references are dropped. Every attribute travels with its vertex,
+// level by level (with `weld`, one decoded vertex per distinct position and attribute
+// values). Fails on non-finite coordinates, on an index out of range, on an empty triangle
+// list, on options out of range, and on an attribute that is not one value per vertex, has
+// an unknown type or quantization, two attributes with one id, or a non-finite value in a
+// quantized attribute. `info`, when given, receives the figures of the stream written.
 Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_t>* out,
               StreamInfo* info = nullptr);
 
@@ -191,7 +194,8 @@ struct DecodeOptions {
 Status decode(const uint8_t* data, size_t size, DecodedMesh* out, const DecodeOptions& options);
 
 // Decodes `data` up to level `level` (0 = base mesh; negative or beyond the last level: the
-// full mesh), with the default limits of DecodeOptions. A stream truncated inside a level decodes to its last complete level, unless
+// full mesh), with the default limits of DecodeOptions. A stream truncated inside a level
+// decodes to its last complete level, unless
 // no level at all is complete (kTruncated). Only the full mesh is the lossless one: the
 // vertex merges and side triangles that restore non-manifold and degenerate parts apply to
 // the last level.
