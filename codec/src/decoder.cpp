@@ -63,7 +63,7 @@ struct StreamDecoder::State {
   WedgeTable wedges;
   std::vector<uint32_t> owner;
   size_t nextMerge = 0;  // side.mergeCopy[nextMerge..] are beyond `owner` yet
-  std::vector<uint32_t> finalCorners, finalWedges;  // the last level's corners: vertex, wedge
+  std::vector<uint32_t> finalWedges;  // the last level's corners' wedges
 
   int levelCount() const { return haveHeader ? static_cast<int>(header.levels.size()) : 0; }
   bool wantsMore() const {
@@ -227,15 +227,8 @@ struct StreamDecoder::State {
       if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, decoded + e, Parents(), VertexGeometry(), limit))
         return corrupt(k, "bad attribute values of the side data's vertices");
     if (wedges.wedges() != limit) return corrupt(k, "the wedges do not match the header's vertex count");
-    finalCorners.clear();
-    finalCorners.reserve(triangles.size() + side.sideTriangles.size());
-    for (uint32_t v : triangles) finalCorners.push_back(owner[v]);
-    std::vector<uint32_t> outputOwner;  // the side data's numbering: vertices but copies, then extras
-    for (uint32_t v = 0; v < decoded; ++v)
-      if (owner[v] == v) outputOwner.push_back(v);
-    for (uint32_t e = 0; e < extras; ++e) outputOwner.push_back(decoded + e);
-    for (uint32_t o : side.sideTriangles) finalCorners.push_back(outputOwner[o]);
-    if (!decodeCornerWedges(rc, wedgeModels, channels, wedges, finalCorners, &finalWedges))
+    const std::vector<uint32_t> corners = finalCorners(triangles, owner, extras, side.sideTriangles);
+    if (!decodeCornerWedges(rc, wedgeModels, channels, wedges, corners, &finalWedges))
       return corrupt(k, "bad corner wedges");
     return Status::Ok();
   }

@@ -613,7 +613,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   const uint32_t decoded = static_cast<uint32_t>(written.decToGlobal.size());
   std::vector<int64_t> firstCopy(vertexCount, -1);  // welded vertex -> its first decoded vertex
   std::vector<uint32_t> outputId(vertexCount, 0);
-  std::vector<uint32_t> owner(decoded), outputOwner;  // decoded vertex -> owner; side numbering -> owner
+  std::vector<uint32_t> owner(decoded);  // decoded vertex -> the vertex owning its wedges
   uint32_t nextOutput = 0;
   for (uint32_t d = 0; d < decoded; ++d) {
     const uint32_t o = cut.original[written.decToGlobal[d]];
@@ -621,17 +621,13 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
       firstCopy[o] = d;
       outputId[o] = nextOutput++;
       owner[d] = d;
-      outputOwner.push_back(d);
     } else {
       side.mergeCopy.push_back(d);
       side.mergeTarget.push_back(static_cast<uint32_t>(firstCopy[o]));
       owner[d] = static_cast<uint32_t>(firstCopy[o]);
     }
   }
-  for (size_t e = 0; e < cut.extraVertices.size(); ++e) {
-    outputId[cut.extraVertices[e]] = nextOutput++;
-    outputOwner.push_back(decoded + static_cast<uint32_t>(e));
-  }
+  for (uint32_t o : cut.extraVertices) outputId[o] = nextOutput++;
   for (uint32_t o : cut.sideTriangles) side.sideTriangles.push_back(outputId[o]);
   auto weldedOf = [&](uint32_t v) { return v < decoded ? cut.original[written.decToGlobal[v]] : cut.extraVertices[v - decoded]; };
 
@@ -680,10 +676,9 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
       if (k + 1 == levelCount) {
         for (size_t e = 0; e < cut.extraVertices.size(); ++e)
           codeVertex(rc, decoded + static_cast<uint32_t>(e), Parents(), VertexGeometry());
-        std::vector<uint32_t> corners, weldedCorners, local, wedges;
-        corners.reserve(written.finalTriangles.size() + side.sideTriangles.size());
-        for (uint32_t v : written.finalTriangles) corners.push_back(owner[v]);
-        for (uint32_t o : side.sideTriangles) corners.push_back(outputOwner[o]);
+        const std::vector<uint32_t> corners = finalCorners(written.finalTriangles, owner,
+                                                           static_cast<uint32_t>(cut.extraVertices.size()), side.sideTriangles);
+        std::vector<uint32_t> weldedCorners, local, wedges;
         for (uint32_t v : corners) weldedCorners.push_back(weldedOf(v));
         if (!matchCornerWedges(welded, weldedCorners, &local))
           return Status::Error(StatusCode::kInvalidArgument, "internal error: the decoded triangles are not the input's");

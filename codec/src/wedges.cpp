@@ -109,12 +109,20 @@ uint32_t closestWedge(const AttributeChannels& ac, const WedgeTable& t, uint32_t
   return best;
 }
 
+bool parametric(const AttributeLayout& a) {
+  return a.desc.quantization == AttributeQuantization::kGrid ||
+         (a.desc.quantization == AttributeQuantization::kExact && a.desc.component_type == kFloat32);
+}
+bool geometric(const AttributeLayout& a) { return a.desc.quantization == AttributeQuantization::kOctahedral && a.desc.components == 3; }
+
 void prepare(const AttributeChannels& ac, const WedgeTable& t, const Parents& p, const VertexGeometry& g, VertexCandidates* vc) {
   vc->p = &p;
   vc->faces = g.faces;
   vc->tupleCount = p.count > 0 ? parentTuples(ac, t, p, vc->tuples) : 0;
   vc->triangles = 0;
-  if (p.count > 0 && g.positions) {
+  // The parameters only for an attribute that reads them (none, for positions alone).
+  const bool anyParametric = std::any_of(ac.layouts.begin(), ac.layouts.end(), parametric);
+  if (p.count > 0 && g.positions && anyParametric) {
     const uint32_t c = p.count == 3 ? p.id[2] : p.opposite;
     if (triangleParameters(g.positions, p.id[0], p.id[1], c, g.vertex, &vc->s, &vc->t)) {
       for (int i = 0; i < vc->tupleCount && i < kParametricTuples; ++i) {
@@ -125,12 +133,6 @@ void prepare(const AttributeChannels& ac, const WedgeTable& t, const Parents& p,
     }
   }
 }
-
-bool parametric(const AttributeLayout& a) {
-  return a.desc.quantization == AttributeQuantization::kGrid ||
-         (a.desc.quantization == AttributeQuantization::kExact && a.desc.component_type == kFloat32);
-}
-bool geometric(const AttributeLayout& a) { return a.desc.quantization == AttributeQuantization::kOctahedral && a.desc.components == 3; }
 
 // Candidates of attribute `a` of wedge j of vertex v (its wedges start at `start`): its
 // earlier wedges, the latest first; the parents' first tuples extended to the vertex
@@ -305,6 +307,20 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
   }
 }
 
+std::vector<uint32_t> finalCorners(const std::vector<uint32_t>& triangles, const std::vector<uint32_t>& owner,
+                                   uint32_t extras, const std::vector<uint32_t>& sideTriangles) {
+  const uint32_t decoded = static_cast<uint32_t>(owner.size());
+  std::vector<uint32_t> sideOwner;  // the side data's numbering -> owner
+  for (uint32_t v = 0; v < decoded; ++v)
+    if (owner[v] == v) sideOwner.push_back(v);
+  for (uint32_t e = 0; e < extras; ++e) sideOwner.push_back(decoded + e);
+  std::vector<uint32_t> corners;
+  corners.reserve(triangles.size() + sideTriangles.size());
+  for (uint32_t v : triangles) corners.push_back(owner[v]);
+  for (uint32_t o : sideTriangles) corners.push_back(sideOwner[o]);
+  return corners;
+}
+
 void addCopy(WedgeTable* t, uint32_t v, uint32_t target) {
   startVertex(t, v);
   t->first[v] = t->first[target];
@@ -353,7 +369,7 @@ void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannel
   const uint32_t start = t->wedges();
   if (ac.channels > 0) m.count[countContext(*t, p, start)].encode(rc, n - 1);
   VertexCandidates vc;
-  prepare(ac, *t, p, g, &vc);
+  if (ac.channels > 0) prepare(ac, *t, p, g, &vc);  // without attributes nothing is predicted
   t->count[v] = n;
   for (uint32_t j = 0; j < n; ++j) {
     const int32_t* value = values + size_t{j} * ac.channels;
@@ -392,7 +408,7 @@ bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannel
   }
   if (uint64_t{start} + n > maxWedges) return false;
   VertexCandidates vc;
-  prepare(ac, *t, p, g, &vc);
+  if (ac.channels > 0) prepare(ac, *t, p, g, &vc);  // without attributes nothing is predicted
   t->count[v] = n;
   for (uint32_t j = 0; j < n; ++j) {
     const size_t at = t->values.size();

@@ -102,6 +102,13 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
                       const std::vector<uint32_t>& centreFace, const std::vector<uint32_t>& owner,
                       std::vector<Parents>* out);
 
+// The last level's corner list (spec 8.3, FinalCorners): the corners of the manifold
+// triangles through `owner` (decoded vertex -> the vertex owning its wedges), then those of
+// the side triangles, whose ids number the vertices that are their own owner, in order, then
+// the `extras` extra vertices (decoded ids owner.size() ..).
+std::vector<uint32_t> finalCorners(const std::vector<uint32_t>& triangles, const std::vector<uint32_t>& owner,
+                                   uint32_t extras, const std::vector<uint32_t>& sideTriangles);
+
 // Encoder: appends vertex `v` (its wedges' channels in `values`, `n` wedges) to the table
 // and codes it; `previous` is the wedge before it for a vertex without parents (or -1).
 void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,
