@@ -15,6 +15,7 @@ option(WAVEMESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(WAVEMESH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WAVEMESH_BUILD_TOOLS "Build gltf-transcode and the benchmark (needs libdraco-dev)" ON)
 option(WAVEMESH_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; see scripts/fuzz.sh)" OFF)
+option(WAVEMESH_THREADS "Let the encoder and the glTF passes use threads (EncodeOptions::threads)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(WAVEMESH_WERROR)

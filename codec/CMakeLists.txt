@@ -1,4 +1,5 @@
-# libwavemesh: no dependency but the C++ standard library.
+# libwavemesh: no dependency but the C++ standard library (and the platform's threads, which
+# std::thread needs).
 add_library(wavemesh
   src/range_coder.cpp
   src/quantization.cpp
@@ -18,3 +19,10 @@ add_library(wavemesh
 target_include_directories(wavemesh PUBLIC include PRIVATE src)
 # Dequantized floats identical on every build: no fused multiply-add contraction.
 target_compile_options(wavemesh PRIVATE -ffp-contract=off)
+if(WAVEMESH_THREADS)
+  find_package(Threads REQUIRED)
+  target_link_libraries(wavemesh PUBLIC Threads::Threads)
+else()
+  # Everything on the caller's thread; no std::thread is ever constructed.
+  target_compile_definitions(wavemesh PUBLIC WAVEMESH_NO_THREADS)
+endif()

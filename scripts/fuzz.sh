@@ -4,12 +4,20 @@
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 #
+# WAVEMESH_FUZZ_TIMEOUT (default 20) is libFuzzer's -timeout: seconds after which one input
+# counts as a finding (a hang).
+#
 # Installs clang and libclang-rt-14-dev (libFuzzer's runtime) with apt-get when missing,
 # through sudo when not root. Seeds are derived from ../shared/corpus (WAVEMESH_CORPUS
 # overrides it) into build-fuzz/fuzz/seeds/ by wavemesh-make-fuzz-seeds; what each target
 # finds interesting is kept in build-fuzz/fuzz/corpus/TARGET/ for the next run, and any
 # crashing, leaking, undefined-behaviour, out-of-memory or slow input in
 # build-fuzz/fuzz/findings/. Exits 1 when a target found something.
+#
+# Every run of a target appends a line to build-fuzz/fuzz/totals.tsv (UTC time, target,
+# seconds, executions, cov, ft, corpus files, ok or FAILED); at the end the script prints
+# this run's figures and the totals over every run recorded there (executions and seconds
+# summed, the latest cov and corpus size). Delete the file to start counting anew.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -37,6 +45,8 @@ else
   echo "fuzz.sh: no corpus at $corpus: the targets start from empty inputs" >&2
 fi
 
+totals="$work/totals.tsv"
+[ -f "$totals" ] || printf 'utc\ttarget\tseconds\texecutions\tcov\tft\tcorpus\tresult\n' >"$totals"
 failed=()
 summary=()
 for t in "${targets[@]}"; do
@@ -54,21 +64,40 @@ for t in "${targets[@]}"; do
   rc=0
   dict_option=()
   [ -z "$dict" ] || dict_option=(-dict="tests/fuzz/$dict")
+  start=$(date +%s)
   "$build/tests/fuzz/$t" -max_total_time="$seconds" "${dict_option[@]}" -max_len="$max_len" \
-    -rss_limit_mb=2048 -timeout=20 -print_final_stats=1 -artifact_prefix="$work/findings/$t-" \
+    -rss_limit_mb=2048 -timeout="${WAVEMESH_FUZZ_TIMEOUT:-20}" -print_final_stats=1 -artifact_prefix="$work/findings/$t-" \
     "$work/corpus/$t" "$work/seeds/$t" >"$log" 2>&1 || rc=$?
+  elapsed=$(($(date +%s) - start))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  files=$(find "$work/corpus/$t" -type f | wc -l)
+  result=ok
   if [ "$rc" -ne 0 ]; then
+    result=FAILED
     failed+=("$t")
     echo "$t FAILED (exit $rc); the end of $log:" >&2
     tail -40 "$log" >&2
-    summary+=("$(printf '%-22s %12s executions  cov %6s  FAILED' "$t" "${runs:-?}" "${cov:-?}")")
-  else
-    summary+=("$(printf '%-22s %12s executions  cov %6s  ok' "$t" "${runs:-?}" "${cov:-?}")")
   fi
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$t" "$elapsed" "${runs:-0}" \
+    "${cov:-?}" "${ft:-?}" "$files" "$result" >>"$totals"
+  summary+=("$(printf '%-22s %12s executions  %6ss  cov %6s  corpus %6s  %s' "$t" "${runs:-?}" "$elapsed" "${cov:-?}" "$files" "$result")")
 done
+echo "this run:"
 printf '%s\n' "${summary[@]}"
+echo "all runs in $totals:"
+awk -F'\t' 'NR > 1 {
+    if (!($2 in runs)) order[++n] = $2
+    runs[$2] += $4; secs[$2] += $3; count[$2]++; cov[$2] = $5; corpus[$2] = $7
+    if ($8 != "ok") bad[$2]++
+  }
+  END {
+    for (i = 1; i <= n; i++) {
+      t = order[i]
+      printf "%-22s %12d executions  %6.2fh  %3d runs  cov %6s  corpus %6s  %s\n", t, runs[t], secs[t] / 3600, count[t], cov[t], corpus[t], (t in bad) ? bad[t] " FAILED" : "ok"
+    }
+  }' "$totals"
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: findings in ${failed[*]}: inputs in $work/findings/" >&2
   exit 1

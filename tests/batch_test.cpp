@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "corpus_location.h"
 #include "gltf_test_util.h"
 #include "wavemesh/gltf.h"
 
@@ -24,9 +25,6 @@
 #endif
 #ifndef WAVEMESH_SAMPLES_DIR
 #define WAVEMESH_SAMPLES_DIR "samples"
-#endif
-#ifndef WAVEMESH_CORPUS_DIR
-#define WAVEMESH_CORPUS_DIR "../shared/corpus"
 #endif
 
 namespace {
@@ -308,14 +306,10 @@ TEST(Batch, UsageAndInputErrors) {
 }
 
 TEST(Batch, CorpusAssetsMatchSingleFileRuns) {
-  const std::string corpus = [] {
-    const char* env = std::getenv("WAVEMESH_CORPUS");
-    return std::string(env != nullptr && *env != '\0' ? env : WAVEMESH_CORPUS_DIR) + "/gltf";
-  }();
+  const std::string corpus = wavemesh_test::corpusDir() + "/gltf";
   std::error_code ec;
   if (!fs::is_directory(corpus, ec)) {
-    const char* required = std::getenv("WAVEMESH_REQUIRE_CORPUS");
-    if (required != nullptr && std::string(required) == "1") FAIL() << "corpus not found at " << corpus;
+    if (wavemesh_test::corpusRequired()) FAIL() << "corpus not found at " << corpus;
     GTEST_SKIP() << "corpus not found at " << corpus << " (set WAVEMESH_CORPUS); batch corpus test skipped";
   }
   TempDir tmp("wavemesh-batch");

@@ -22,12 +22,10 @@
 #include "lossless_check.h"
 #include "mesh_io.h"
 #include "mesh_stats.h"
+#include "corpus_location.h"
 #include "test_util.h"
 #include "wavemesh/wavemesh.h"
 
-#ifndef WAVEMESH_CORPUS_DIR
-#define WAVEMESH_CORPUS_DIR "../shared/corpus"
-#endif
 
 namespace {
 
@@ -39,15 +37,6 @@ using wavemesh::Status;
 using wavemesh::StreamDecoder;
 using wavemesh::StreamInfo;
 
-std::string corpusDir() {
-  const char* env = std::getenv("WAVEMESH_CORPUS");
-  return env != nullptr && *env != '\0' ? env : WAVEMESH_CORPUS_DIR;
-}
-
-bool corpusRequired() {
-  const char* env = std::getenv("WAVEMESH_REQUIRE_CORPUS");
-  return env != nullptr && std::string(env) == "1";
-}
 
 bool corpusPresent() {
   std::error_code ec;

@@ -6,6 +6,7 @@
 // level to level as the decoder carries it.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,34 @@ TEST(GeometryPrecision, WholeAndQuarterUnitLevelsRoundTrip) {
   EXPECT_GT(whole, 0);
   EXPECT_GT(quarter, 0);
   std::printf("levels in whole units: %d, in quarter units: %d\n", whole, quarter);
+}
+
+// Found by fuzz_round_trip: a mesh whose extent is so small that the grid step,
+// extent / (2^bits - 1), is a subnormal float. The header stores the step as a float32, which
+// below 2^-126 keeps only a few significant bits, so origin + q * step lands far from the grid
+// point the encoder quantized to (here the far corner came back at 0.9 times its place). The
+// encoder must either refuse such a mesh or give it back on its grid.
+TEST(GeometryPrecision, SubnormalGridStepIsRefusedOrLossless) {
+  float tiny;
+  const uint32_t pattern = 0x474;  // 1140 * 2^-149, about 1.6e-42
+  std::memcpy(&tiny, &pattern, 4);
+  for (int bits : {10, 14, 24}) {
+    SCOPED_TRACE(std::to_string(bits) + " bits");
+    wavemesh::Mesh mesh;
+    mesh.positions = {0, 0, 0, tiny, 0, 0, 0, tiny, 0};
+    mesh.indices = {0, 1, 2};
+    wavemesh::EncodeOptions options;
+    options.position_bits = bits;
+    std::vector<uint8_t> stream;
+    const wavemesh::Status s = wavemesh::encode(mesh, options, &stream);
+    if (!s.ok()) {
+      EXPECT_EQ(s.code, wavemesh::StatusCode::kInvalidArgument);
+      continue;
+    }
+    wavemesh::DecodedMesh decoded;
+    ASSERT_TRUE(wavemesh::decode(stream.data(), stream.size(), &decoded).ok());
+    EXPECT_EQ(wavemesh_test::losslessMismatch(mesh, decoded, bits), "");
+  }
 }
 
 }  // namespace

@@ -24,13 +24,11 @@
 #include <tuple>
 #include <vector>
 
+#include "corpus_location.h"
 #include "gltf_test_util.h"
 #include "wavemesh/gltf.h"
 #include "wavemesh/wavemesh.h"
 
-#ifndef WAVEMESH_CORPUS_DIR
-#define WAVEMESH_CORPUS_DIR "../shared/corpus"
-#endif
 #ifndef WAVEMESH_SAMPLES_DIR
 #define WAVEMESH_SAMPLES_DIR "samples"
 #endif
@@ -45,20 +43,12 @@ constexpr int kBits = 14;
 
 // ---- Where the assets are ----------------------------------------------------------------
 
-std::string corpusGltfDir() {
-  const char* env = std::getenv("WAVEMESH_CORPUS");
-  return std::string(env != nullptr && *env != '\0' ? env : WAVEMESH_CORPUS_DIR) + "/gltf";
-}
-
-bool corpusRequired() {
-  const char* env = std::getenv("WAVEMESH_REQUIRE_CORPUS");
-  return env != nullptr && std::string(env) == "1";
-}
+std::string corpusGltfDir() { return wavemesh_test::corpusDir() + "/gltf"; }
 
 #define REQUIRE_GLTF_CORPUS_OR_SKIP()                                                              \
   do {                                                                                            \
     if (!fs::is_directory(corpusGltfDir())) {                                                     \
-      if (corpusRequired()) FAIL() << "glTF corpus not found at " << corpusGltfDir()              \
+      if (wavemesh_test::corpusRequired()) FAIL() << "glTF corpus not found at " << corpusGltfDir()              \
                                    << " and WAVEMESH_REQUIRE_CORPUS=1";                           \
       GTEST_SKIP() << "glTF corpus not found at " << corpusGltfDir()                              \
                    << " (set WAVEMESH_CORPUS to the corpus folder); glTF corpus tests skipped";   \
@@ -495,6 +485,7 @@ void checkRoundTrip(const std::string& path, bool fallback) {
   gltf::Asset encoded = input;
   gltf::EncodeOptions options = exactOptions();
   options.fallback = fallback;
+  options.keep_smaller_draco = false;  // every primitive through Wavemesh (DracoInputNeverGrows checks the keeping)
   gltf::Report report;
   gltf::Status s = gltf::encodeAsset(&encoded, options, &report);
   ASSERT_TRUE(s.ok()) << s.error.text();
@@ -809,7 +800,7 @@ TEST(GltfCorpus, LevelsByByteRanges) {
     int maxLevels = 0;
     for (const Json& mesh : encoded.json.value("meshes", Json::array())) {
       for (const Json& p : mesh["primitives"]) {
-        if (!p.contains("extensions")) continue;
+        if (!p.contains("extensions") || !p["extensions"].contains(gltf::kExtensionName)) continue;  // kept Draco ones
         const Json& e = p["extensions"][gltf::kExtensionName];
         const Json& view = encoded.json["bufferViews"][e["bufferView"].get<size_t>()];
         const uint8_t* stream = encoded.buffers[view["buffer"].get<size_t>()].data() + view.value("byteOffset", size_t{0});
@@ -882,6 +873,80 @@ TEST(GltfCorpus, DracoCodec) {
     // grid step apart from ours at times), the rest of the asset unchanged.
     EXPECT_EQ(roundTripMismatch(decoded(input), got, Positions::kDraco), "");
   }
+}
+
+// The bytes of the primitive's compressed stream (`extension`'s buffer view), empty if none.
+std::vector<uint8_t> streamOf(const gltf::Asset& a, const Json& p, const char* extension) {
+  if (!p.contains("extensions") || !p["extensions"].contains(extension)) return {};
+  const Json& view = a.json["bufferViews"][p["extensions"][extension]["bufferView"].get<size_t>()];
+  const std::vector<uint8_t>& buffer = a.buffers[view["buffer"].get<size_t>()];
+  const size_t offset = view.value("byteOffset", size_t{0});
+  return std::vector<uint8_t>(buffer.begin() + offset, buffer.begin() + offset + view["byteLength"].get<size_t>());
+}
+
+// A Draco asset never comes out larger: each KHR_draco_mesh_compression primitive becomes a
+// smaller Wavemesh stream, or is kept with its Draco stream byte for byte (a warning says
+// so); with keep_smaller_draco false every one is re-encoded. On the corpus's Draco assets
+// and on corpus assets first compressed with --codec draco.
+TEST(GltfCorpus, DracoInputNeverGrows) {
+  REQUIRE_GLTF_CORPUS_OR_SKIP();
+  std::vector<gltf::Asset> inputs;
+  for (const std::string& path : assetsIn(corpusGltfDir(), true)) {
+    const std::string name = fs::path(path).parent_path().filename().string();
+    gltf::Asset a = readOrDie(path);
+    if (name.find("Draco") != std::string::npos) inputs.push_back(a);
+    if (name == "Duck" || name == "CesiumMilkTruck" || name == "BoomBoxWithAxes") {
+      gltf::EncodeOptions o;
+      o.codec = gltf::Codec::kDraco;
+      ASSERT_TRUE(gltf::encodeAsset(&a, o).ok());
+      inputs.push_back(a);
+    }
+  }
+  ASSERT_GE(inputs.size(), 5u);
+  size_t kept = 0, replaced = 0;
+  for (const gltf::Asset& input : inputs) {
+    gltf::Asset out = input;
+    gltf::Report report;
+    ASSERT_TRUE(gltf::encodeAsset(&out, {}, &report).ok());
+    uint64_t before = 0, after = 0;
+    for (size_t m = 0; m < input.json["meshes"].size(); ++m)
+      for (size_t k = 0; k < input.json["meshes"][m]["primitives"].size(); ++k) {
+        SCOPED_TRACE("/meshes/" + std::to_string(m) + "/primitives/" + std::to_string(k));
+        const Json& in = input.json["meshes"][m]["primitives"][k];
+        const Json& got = out.json["meshes"][m]["primitives"][k];
+        const uint64_t draco = streamOf(input, in, gltf::kDracoExtensionName).size();
+        if (draco == 0) continue;
+        before += draco;
+        if (got["extensions"].contains(gltf::kDracoExtensionName)) {
+          ++kept;
+          EXPECT_EQ(streamOf(out, got, gltf::kDracoExtensionName), streamOf(input, in, gltf::kDracoExtensionName));
+          after += draco;
+        } else {
+          ++replaced;
+          const uint64_t wavemesh = streamOf(out, got, gltf::kExtensionName).size();
+          EXPECT_LT(wavemesh, draco);
+          after += wavemesh;
+        }
+      }
+    EXPECT_LE(after, before);
+    for (const gltf::PrimitiveReport& r : report.primitives) {
+      if (r.action != "kept") continue;
+      const std::string pointer = "/meshes/" + std::to_string(r.mesh) + "/primitives/" + std::to_string(r.primitive);
+      EXPECT_TRUE(std::any_of(report.warnings.begin(), report.warnings.end(), [&](const gltf::Issue& w) {
+        return w.code == "PRIMITIVE_NOT_COMPRESSED" && w.pointer == pointer;
+      })) << pointer;
+    }
+    EXPECT_TRUE(gltf::decodeAsset(&out).ok());
+    // Re-encoding every primitive on request.
+    gltf::Asset forced = input;
+    gltf::EncodeOptions o;
+    o.keep_smaller_draco = false;
+    gltf::Report forcedReport;
+    ASSERT_TRUE(gltf::encodeAsset(&forced, o, &forcedReport).ok());
+    EXPECT_EQ(compressedPrimitives(forced, gltf::kDracoExtensionName), 0u);
+  }
+  EXPECT_GT(kept, 0u);  // the corpus has Draco primitives that Wavemesh does not beat...
+  EXPECT_GT(replaced, 0u);  // ...and ones it does
 }
 
 // ---- Samples (no corpus needed) --------------------------------------------------------

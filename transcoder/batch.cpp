@@ -36,7 +36,9 @@ constexpr const char* kUsage =
     "      folder given, as the single-file command would write it; relative image files are\n"
     "      copied beside the outputs.\n"
     "      --out-dir DIR      output folder (created when missing)\n"
-    "      --jobs N           files processed in parallel (default: the number of cores)\n"
+    "      --jobs N           files processed in parallel (default: the number of cores); with\n"
+    "                         more than one job, each uses one thread unless --threads says\n"
+    "                         otherwise (one job: --threads' default, the number of cores)\n"
     "      --format F         glb or gltf (default: the input's; meshes become .glb)\n"
     "      --json             print one JSON report (per-file entries and totals) instead of lines\n"
     "      --quiet            no progress line on the terminal\n"
@@ -367,6 +369,11 @@ int runBatch(int argc, char** argv, const Hooks& hooks) {
   }
   unsigned jobs = a.jobs > 0 ? static_cast<unsigned>(a.jobs) : std::max(1u, std::thread::hardware_concurrency());
   jobs = static_cast<unsigned>(std::min<size_t>(jobs, tasks.size()));
+  // The jobs already keep the cores busy: without --threads, one thread each.
+  bool threadsGiven = false;
+  for (const std::string& o : a.options) threadsGiven = threadsGiven || o == "--threads" || o.compare(0, 10, "--threads=") == 0;
+  std::vector<std::string> fileOptions = a.options;
+  if (jobs > 1 && !threadsGiven) fileOptions.insert(fileOptions.end(), {"--threads", "1"});
 
   // Biggest inputs first: the pool ends sooner when the long files do not come last.
   std::vector<size_t> order(tasks.size());
@@ -401,7 +408,7 @@ int runBatch(int argc, char** argv, const Hooks& hooks) {
         return r;
       }
       std::vector<std::string> args = {a.verb, t.input, t.output};
-      args.insert(args.end(), a.options.begin(), a.options.end());
+      args.insert(args.end(), fileOptions.begin(), fileOptions.end());
       r = hooks.process(args, &images);
     } catch (const std::bad_alloc&) {
       r = FileResult();

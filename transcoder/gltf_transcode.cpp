@@ -1,6 +1,6 @@
 // gltf-transcode: converts triangle meshes and glTF assets to and from Wavemesh streams.
 //
-//   gltf-transcode encode IN OUT [--position-bits N] [attribute bits] [--codec wavemesh|draco] [--fallback]
+//   gltf-transcode encode IN OUT [--position-bits N] [attribute bits] [--codec wavemesh|draco] [--fallback] [--replace-draco]
 //   gltf-transcode decode IN OUT [--level K]
 //   gltf-transcode info IN [--json]
 //   gltf-transcode compare IN [--position-bits N] [attribute bits] [--json]
@@ -45,7 +45,8 @@ constexpr const char* kProgram = "gltf-transcode";
 
 constexpr const char* kUsage =
     "usage:\n"
-    "  gltf-transcode encode IN OUT [--position-bits N] [attribute bits] [--codec wavemesh|draco] [--fallback]\n"
+    "  gltf-transcode encode IN OUT [--position-bits N] [attribute bits] [--codec wavemesh|draco] [--fallback] [--replace-draco]\n"
+    "                               [--threads N]\n"
     "      Compress a mesh (.obj .off .ply .stl) into a Wavemesh stream (OUT.wmz), or a glTF\n"
     "      asset or a mesh into a glTF asset (OUT.gltf or OUT.glb) whose triangle primitives\n"
     "      use EXT_wavemesh_compression (or KHR_draco_mesh_compression with --codec draco),\n"
@@ -60,10 +61,17 @@ constexpr const char* kUsage =
     "      --codec C          glTF output: wavemesh (default) or draco\n"
     "      --fallback         glTF output: keep uncompressed POSITION and indices in a separate\n"
     "                         buffer, so that viewers without the extension can load the asset\n"
-    "  gltf-transcode decode IN OUT [--level K]\n"
+    "      --replace-draco    glTF output: re-encode a KHR_draco_mesh_compression primitive even\n"
+    "                         when its Draco stream is smaller (by default it is kept as it came,\n"
+    "                         with a warning, so that a Draco asset never grows)\n"
+    "      --threads N        threads, 1..1024, or 0 for the number of cores (the default);\n"
+    "                         the output is the same for every N\n"
+    "  gltf-transcode decode IN OUT [--level K] [--threads N]\n"
     "      Decompress a stream (.wmz) into a mesh file (.obj .off .ply) or a glTF asset, or a\n"
     "      glTF asset into a plain glTF asset (.gltf .glb).\n"
     "      --level K          level to decode, 0 being the base mesh (default: the full mesh)\n"
+    "      --threads N        glTF: primitives decoded side by side, 0 (the default) for the\n"
+    "                         number of cores\n"
     "  gltf-transcode info IN [--json]\n"
     "      Show the levels of a stream (.wmz), or the primitives of a glTF asset.\n"
     "      --json             print one JSON object instead of a table\n"
@@ -72,7 +80,8 @@ constexpr const char* kUsage =
     "      or mesh), per triangle primitive and for the whole asset, uncompressed, as Wavemesh\n"
     "      and as Draco cl7 and cl10, every attribute at the same quantization.\n"
     "  gltf-transcode encode|decode IN... --out-dir DIR [--jobs N] [--format glb|gltf] [--json]\n"
-    "      Many files or folders at once (see gltf-transcode encode --out-dir D --help).\n"
+    "      Many files or folders at once (see gltf-transcode encode --out-dir D --help); with\n"
+    "      more than one job and no --threads, each job uses one thread.\n"
     "  encode and decode take --quiet: no progress line on the terminal.\n"
     "  Every verb reading a glTF asset takes --allow-external-uris: read buffers from absolute\n"
     "      paths, file: URIs and paths leading out of the asset's folder (by default only files\n"
@@ -108,9 +117,11 @@ struct Command {
   wavemesh::gltf::Codec codec = wavemesh::gltf::Codec::kWavemesh;  // encode to glTF
   bool codec_given = false;
   bool fallback = false;   // encode to glTF
+  bool replace_draco = false;  // encode to glTF: re-encode Draco primitives even when larger
   // encode to glTF, compare: attribute quantization (wavemesh::gltf::EncodeOptions)
   int normal_bits = 10, texcoord_bits = 12, color_bits = 8, generic_bits = 12;
   bool quiet = false;      // encode, decode: no progress line
+  int threads = 0;         // encode, decode: 0 = the number of cores
   wavemesh::gltf::ReadOptions read;  // --allow-external-uris
 };
 
@@ -131,8 +142,9 @@ const std::vector<VerbSpec>& verbSpecs() {
   static const std::vector<VerbSpec> specs = {
       {"encode", Verb::kEncode, 2, {{"--position-bits", true}, {"--codec", true}, {"--fallback", false}, {"--normal-bits", true},
                                     {"--texcoord-bits", true}, {"--color-bits", true}, {"--generic-bits", true},
-                                    {"--exact-attributes", false}, {"--quiet", false}, {"--allow-external-uris", false}}},
-      {"decode", Verb::kDecode, 2, {{"--level", true}, {"--quiet", false}, {"--allow-external-uris", false}}},
+                                    {"--exact-attributes", false}, {"--quiet", false}, {"--allow-external-uris", false},
+                                    {"--threads", true}, {"--replace-draco", false}}},
+      {"decode", Verb::kDecode, 2, {{"--level", true}, {"--quiet", false}, {"--allow-external-uris", false}, {"--threads", true}}},
       {"info", Verb::kInfo, 1, {{"--json", false}, {"--allow-external-uris", false}}},
       {"compare", Verb::kCompare, 1, {{"--position-bits", true}, {"--json", false}, {"--normal-bits", true},
                                       {"--texcoord-bits", true}, {"--color-bits", true}, {"--generic-bits", true},
@@ -228,6 +240,7 @@ Command parseCommandLine(int argc, char** argv) {
     if (name == "--level") cmd.level = parseInteger(name, value, 0, INT32_MAX);
     if (name == "--json") cmd.json = true;
     if (name == "--fallback") cmd.fallback = true;
+    if (name == "--replace-draco") cmd.replace_draco = true;
     if (name == "--normal-bits") cmd.normal_bits = parseInteger(name, value, 0, 16);
     if (name == "--normal-bits" && cmd.normal_bits == 1) throw UsageError{"--normal-bits: 0 (exact) or 2..16"};
     if (name == "--texcoord-bits") cmd.texcoord_bits = parseInteger(name, value, 0, 24);
@@ -235,6 +248,7 @@ Command parseCommandLine(int argc, char** argv) {
     if (name == "--generic-bits") cmd.generic_bits = parseInteger(name, value, 0, 24);
     if (name == "--exact-attributes") cmd.normal_bits = cmd.texcoord_bits = cmd.color_bits = cmd.generic_bits = 0;
     if (name == "--quiet") cmd.quiet = true;
+    if (name == "--threads") cmd.threads = parseInteger(name, value, 0, 1024);
     if (name == "--allow-external-uris") cmd.read.allow_external_uris = true;
     if (name == "--codec") {
       cmd.codec_given = true;
@@ -247,8 +261,8 @@ Command parseCommandLine(int argc, char** argv) {
       }
     }
   }
-  if ((cmd.codec_given || cmd.fallback) && !gltfOutput)
-    throw UsageError{"--codec and --fallback apply to glTF output (OUT.gltf or OUT.glb)"};
+  if ((cmd.codec_given || cmd.fallback || cmd.replace_draco) && !gltfOutput)
+    throw UsageError{"--codec, --fallback and --replace-draco apply to glTF output (OUT.gltf or OUT.glb)"};
   // The output must not be the input under any name (the library also refuses a glTF output
   // whose buffer files would overwrite the input's).
   std::error_code ec;
@@ -408,6 +422,8 @@ AssetRun encodeGltfFile(const Command& cmd, const std::function<void(double)>& p
   options.codec = cmd.codec;
   options.position_bits = cmd.position_bits;
   options.fallback = cmd.fallback;
+  options.keep_smaller_draco = !cmd.replace_draco;
+  options.threads = cmd.threads;
   setAttributeBits(cmd, &options);
   options.progress = progress;
   gltf::Status status = gltf::encodeAsset(&asset, options, &run.report);
@@ -450,6 +466,7 @@ int runEncode(const Command& cmd) {
   wavemesh::Mesh mesh = loadMesh(cmd.input);
   wavemesh::EncodeOptions options;
   options.position_bits = cmd.position_bits;
+  options.threads = cmd.threads;
   ProgressLine progress("encoding", !cmd.quiet);
   options.progress = progress.callback();
   std::vector<uint8_t> stream;
@@ -473,6 +490,7 @@ AssetRun decodeGltfFile(const Command& cmd, batch::ImageCopier* images, std::vec
   run.input_bytes = fileBytes(assetFiles(cmd.input, asset));
   gltf::DecodeOptions options;
   options.level = cmd.level;
+  options.threads = cmd.threads;
   gltf::Status status = gltf::decodeAsset(&asset, options, &run.report);
   if (!status.ok()) throw Failure{"cannot decode " + cmd.input + ": " + status.error.text()};
   run.written = saveAssetFile(cmd.output, &asset, images, warnings);
@@ -696,7 +714,7 @@ int runCompare(const Command& cmd) {
     return 0;
   }
   std::printf("%s: mesh bytes (every buffer view a primitive references) at %d-bit positions, normals %d, texcoords %d,\n"
-              "colours %d, generic %d bits (0: exact); decode = median time of a full decode of the stream in ms\n",
+              "colours %d, generic %d bits (0: exact); decode = median CPU time of a full decode of the stream in ms\n",
               cmd.input.c_str(), cmd.position_bits, cmd.normal_bits, cmd.texcoord_bits, cmd.color_bits, cmd.generic_bits);
   std::printf("%-26s %8s %9s %12s | %9s %7s | %9s %7s | %10s %7s | %6s %6s\n", "primitive", "vertices", "triangles",
               "uncompressed", "wavemesh", "decode", "draco cl7", "decode", "draco cl10", "decode", "bytes", "decode");

@@ -63,6 +63,7 @@ struct StreamDecoder::State {
   WedgeTable wedges;
   std::vector<uint32_t> owner;
   size_t nextMerge = 0;  // side.mergeCopy[nextMerge..] are beyond `owner` yet
+  uint64_t plainWedges = 0;  // without attributes: the wedges so far (no table is kept)
   std::vector<uint32_t> finalWedges;  // the last level's corners' wedges
 
   int levelCount() const { return haveHeader ? static_cast<int>(header.levels.size()) : 0; }
@@ -152,8 +153,8 @@ struct StreamDecoder::State {
       if (outVertices > header.fullVertices || outTriangles != header.fullTriangles)
         return corrupt(0, "side data does not match the header's counts");
       extendOwners(entry.vertices);
-      std::vector<Parents> none(entry.vertices);
-      return decodeWedges(k, attributeCoder, 0, none);
+      std::vector<Parents> none(channels.channels > 0 ? entry.vertices : 0);
+      return decodeWedges(k, attributeCoder, 0, entry.vertices, none);
     }
     const SubStream* connSub = findSubStream(parts, kRefinement);
     const SubStream* geomSub = findSubStream(parts, kResiduals);
@@ -190,47 +191,77 @@ struct StreamDecoder::State {
     header = LevelGeometryHeader();
     if (!facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, positions.data(), adjacency, &refined))
       return corrupt(k, kBadRefinement);
+    // Without attributes a new vertex has one wedge and nothing coded: no parents needed.
     std::vector<Parents> parents;
-    newVertexParents(triangles, refined.splitEdge, refined.centreFace, owner, &parents);
+    if (channels.channels > 0) newVertexParents(triangles, refined.splitEdge, refined.centreFace, owner, &parents);
     triangles = std::move(refined.triangles);
     topology = std::move(refined.topology);
     topology.triangles = &triangles;
-    return decodeWedges(k, attributeCoder, coarseVertices, parents);
+    return decodeWedges(k, attributeCoder, coarseVertices, entry.vertices - coarseVertices, parents);
   }
 
-  // The wedges of level k's new vertices (from `firstNew`, with their parents), and at the
-  // last level those of the extra vertices and every corner's.
-  Status decodeWedges(int k, RangeDecoder& rc, uint32_t firstNew, const std::vector<Parents>& parents) {
+  // The wedges of level k's `count` new vertices (from `firstNew`, with their parents if the
+  // stream has attributes), and at the last level those of the extra vertices and every
+  // corner's.
+  Status decodeWedges(int k, RangeDecoder& rc, uint32_t firstNew, uint32_t count, const std::vector<Parents>& parents) {
     const bool last = k + 1 == levelCount();
     const uint64_t limit = last ? header.fullVertices : header.levels[k].outputVertices;
-    std::vector<VertexGeometry> normals;
-    if (k > 0 && wantsNormals(channels))
-      newVertexNormals(triangles, positions.data(), firstNew, static_cast<uint32_t>(parents.size()), &normals);
-    for (size_t i = 0; i < parents.size(); ++i) {
-      const uint32_t v = firstNew + static_cast<uint32_t>(i);
-      VertexGeometry g = normals.empty() ? VertexGeometry() : normals[i];
-      if (k > 0) g.positions = positions.data();
-      g.vertex = v;
-      if (owner[v] != v) {
-        addCopy(&wedges, v, owner[v]);
-      } else if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, v, parents[i], g, limit)) {
-        return corrupt(k, "bad attribute values");
+    if (channels.channels == 0) {  // one wedge per vertex that is its own owner: only counted
+      for (uint32_t v = firstNew; v < firstNew + count; ++v) plainWedges += owner[v] == v;
+    } else {
+      NewVertexFaces faces;
+      const bool normals = k > 0 && wantsNormals(channels);
+      if (normals) faces.build(triangles, firstNew, count);
+      for (uint32_t i = 0; i < count; ++i) {
+        const uint32_t v = firstNew + i;
+        VertexGeometry g;
+        if (normals) faces.geometry(triangles, positions.data(), i, &g);
+        if (k > 0) g.positions = positions.data();
+        g.vertex = v;
+        if (owner[v] != v) {
+          addCopy(&wedges, v, owner[v]);
+        } else if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, v, parents[i], g, limit)) {
+          return corrupt(k, "bad attribute values");
+        }
       }
     }
     if (!last) {
-      if (wedges.wedges() != limit) return corrupt(k, "the level's wedges do not match the header's vertex count");
+      if (wedgeCount() != limit) return corrupt(k, "the level's wedges do not match the header's vertex count");
       return Status::Ok();
     }
     const uint32_t decoded = static_cast<uint32_t>(owner.size());
     const uint32_t extras = static_cast<uint32_t>(side.extraPositions.size() / 3);
+    if (channels.channels == 0) {  // one wedge per vertex, no corner coded
+      plainWedges += extras;
+      if (wedgeCount() != limit) return corrupt(k, "the wedges do not match the header's vertex count");
+      if (side.mergeCopy.empty() && extras == 0 && side.sideTriangles.empty()) {
+        finalWedges = std::move(triangles);  // each vertex is its own wedge; triangles is done with
+      } else {
+        const std::vector<uint32_t> wedgeOf = plainWedgeOf(extras);
+        finalWedges = finalCorners(triangles, owner, extras, side.sideTriangles, &wedgeOf);
+      }
+      return Status::Ok();
+    }
     for (uint32_t e = 0; e < extras; ++e)
       if (!decodeVertexWedges(rc, wedgeModels, channels, &wedges, decoded + e, Parents(), VertexGeometry(), limit))
         return corrupt(k, "bad attribute values of the side data's vertices");
-    if (wedges.wedges() != limit) return corrupt(k, "the wedges do not match the header's vertex count");
+    if (wedgeCount() != limit) return corrupt(k, "the wedges do not match the header's vertex count");
     const std::vector<uint32_t> corners = finalCorners(triangles, owner, extras, side.sideTriangles);
     if (!decodeCornerWedges(rc, wedgeModels, channels, wedges, corners, &finalWedges))
       return corrupt(k, "bad corner wedges");
     return Status::Ok();
+  }
+
+  uint64_t wedgeCount() const { return channels.channels == 0 ? plainWedges : wedges.wedges(); }
+
+  // Without attributes: the wedge of each decoded vertex (its owner's; the owners numbered in
+  // order), then of the `extras` extra vertices. What WedgeTable::first would hold.
+  std::vector<uint32_t> plainWedgeOf(uint32_t extras) const {
+    std::vector<uint32_t> wedgeOf(owner.size() + extras);
+    uint32_t next = 0;
+    for (size_t v = 0; v < owner.size(); ++v) wedgeOf[v] = owner[v] == v ? next++ : wedgeOf[owner[v]];
+    for (uint32_t e = 0; e < extras; ++e) wedgeOf[owner.size() + e] = next++;
+    return wedgeOf;
   }
 
   // The current mesh: one vertex per wedge, each corner at the wedge it uses. `take` moves
@@ -241,19 +272,33 @@ struct StreamDecoder::State {
     const bool complete = levelsDecoded == levelCount();
     out->level = levelsDecoded - 1;
     out->level_count = levelCount();
+    const bool plain = channels.channels == 0;
     if (complete) {
       out->mesh.indices = take ? std::move(finalWedges) : finalWedges;
+    } else if (plain) {
+      const std::vector<uint32_t> wedgeOf = plainWedgeOf(0);
+      out->mesh.indices.resize(triangles.size());
+      for (size_t i = 0; i < triangles.size(); ++i) out->mesh.indices[i] = wedgeOf[triangles[i]];
     } else {
       std::vector<uint32_t> corners(triangles.size());
       for (size_t i = 0; i < triangles.size(); ++i) corners[i] = owner[triangles[i]];
       coarseCornerWedges(channels, wedges, corners, &out->mesh.indices);
     }
-    const uint32_t count = wedges.wedges();
+    const uint32_t count = static_cast<uint32_t>(wedgeCount());
     const uint32_t decoded = static_cast<uint32_t>(positions.size() / 3);
     out->mesh.positions.resize(size_t{count} * 3);
     out->grid_positions.resize(size_t{count} * 3);
+    // The vertex of each wedge: the table's, or without attributes each owner in order, then
+    // the extra vertices.
+    uint32_t nextVertex = 0;
     for (uint32_t w = 0; w < count; ++w) {
-      const uint32_t v = wedges.owner[w];
+      uint32_t v;
+      if (!plain) {
+        v = wedges.owner[w];
+      } else {
+        while (nextVertex < owner.size() && owner[nextVertex] != nextVertex) ++nextVertex;
+        v = nextVertex++;
+      }
       const int32_t* p = v < decoded ? &positions[3 * size_t{v}] : &side.extraPositions[3 * size_t{v - decoded}];
       for (int ax = 0; ax < 3; ++ax) {
         out->grid_positions[3 * size_t{w} + ax] = static_cast<uint32_t>(p[ax]);

@@ -2,6 +2,7 @@
 // (fine to coarse), then write it coarse to fine by running the decoder's refinement with
 // symbols answered from the pyramid, checking every level against the mesh it must give.
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <string>
 #include <unordered_map>
@@ -22,10 +23,21 @@
 #include "simplifier.h"
 #include "stream_format.h"
 #include "stream_header.h"
+#include "threads.h"
 #include "wavemesh/wavemesh.h"
 #include "wedges.h"
 
 namespace wavemesh {
+
+int resolveThreads(int requested) {
+#if WAVEMESH_HAS_THREADS
+  if (requested > 0) return std::min(requested, 1024);
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 1024u));
+#else
+  (void)requested;
+  return 1;
+#endif
+}
 namespace {
 
 
@@ -473,6 +485,9 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
                          "position bits must be between 8 and 24, not " + std::to_string(options.position_bits));
   if (options.effort < 0 || options.effort > 1)
     return Status::Error(StatusCode::kInvalidArgument, "effort must be 0 or 1, not " + std::to_string(options.effort));
+  if (options.threads < 0)
+    return Status::Error(StatusCode::kInvalidArgument, "threads must be 0 (the machine's cores) or more, not " +
+                                                           std::to_string(options.threads));
   if (mesh.positions.size() % 3 != 0)
     return Status::Error(StatusCode::kInvalidArgument, "positions must hold 3 floats per vertex");
   if (mesh.indices.size() % 3 != 0)
@@ -551,6 +566,10 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   std::vector<uint32_t> current = std::move(cut.triangles);
   std::vector<int32_t> scratch(cut.vertexCount, -1);
   const int maxLevels = std::clamp(options.max_levels, 0, static_cast<int>(kMaxLevels) - 1);
+  const int threads = resolveThreads(options.threads);
+  // Below an exact 1:4 level the next one is likely exact too (a subdivision hierarchy): its
+  // first way is all that is needed, and ways started beside it would be waited for in vain.
+  bool lastExact = false;
   while (static_cast<int>(levels.size()) < maxLevels && !current.empty()) {
     // The level's mesh in its own compact ids (first appearance), as writeLevels numbers it.
     std::vector<uint32_t> local = std::move(current);
@@ -574,7 +593,9 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     }
     SimplifiedLevel simplified;
     simplifyLevel(local, topo, static_cast<uint32_t>(ids.size()),
-                  sameIds ? globalPositions.data() : localPositions.data(), options.effort, &simplified);
+                  sameIds ? globalPositions.data() : localPositions.data(), options.effort, lastExact ? 1 : threads,
+                  &simplified);
+    lastExact = simplified.centres.empty() && local.size() == 4 * simplified.coarse.size();
     const size_t removed = simplified.children.size() + simplified.centres.size();
     if (!worthALevel(removed, ids.size())) {
       current = toManifoldIds(std::move(local), ids);
@@ -629,6 +650,16 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   }
   for (uint32_t o : cut.extraVertices) outputId[o] = nextOutput++;
   for (uint32_t o : cut.sideTriangles) side.sideTriangles.push_back(outputId[o]);
+  // In order of their first corner's id, so that the side data's differences between
+  // consecutive first ids are small (CAD exports have thousands of slivers that weld to
+  // degenerate triangles). The order of the side triangles is the encoder's to choose.
+  if (side.sideTriangles.size() > 3) {  // (memcpy of an empty vector's null data is undefined)
+    std::vector<std::array<uint32_t, 3>> sorted(side.sideTriangles.size() / 3);
+    std::memcpy(sorted.data(), side.sideTriangles.data(), side.sideTriangles.size() * sizeof(uint32_t));
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const std::array<uint32_t, 3>& x, const std::array<uint32_t, 3>& y) { return x[0] < y[0]; });
+    std::memcpy(side.sideTriangles.data(), sorted.data(), side.sideTriangles.size() * sizeof(uint32_t));
+  }
   auto weldedOf = [&](uint32_t v) { return v < decoded ? cut.original[written.decToGlobal[v]] : cut.extraVertices[v - decoded]; };
 
   std::vector<int32_t> basePositions;

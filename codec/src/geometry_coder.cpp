@@ -88,25 +88,25 @@ void faceAreaVector(const std::vector<int32_t>& pos, uint32_t a, uint32_t b, uin
   n[2] = u[0] * w[1] - u[1] * w[0];
 }
 
-// Twice the area vector of every coarse face, 3 per face. (It does not depend on which
-// corner the face is read from: the cross product of two edges from any corner is the same
-// integer vector.)
-std::vector<int64_t> coarseFaceAreas(const LevelGeometry& g, const std::vector<int32_t>& pos) {
-  const std::vector<uint32_t>& tri = g.coarse;
-  std::vector<int64_t> areas(tri.size());
-  for (size_t f = 0; f < tri.size(); f += 3) faceAreaVector(pos, tri[f], tri[f + 1], tri[f + 2], &areas[f]);
-  return areas;
+// Twice the area vector of coarse face f (its corners 3f .. 3f + 2). It does not depend on
+// which corner the face is read from (the cross product of two edges from any corner is the
+// same integer vector); computed where it is needed rather than kept for every face, which
+// cost the decoder more in fresh memory than the products cost again.
+void coarseFaceArea(const LevelGeometry& g, const std::vector<int32_t>& pos, size_t f, int64_t* n) {
+  const uint32_t* t = &g.coarse[3 * f];
+  faceAreaVector(pos, t[0], t[1], t[2], n);
 }
 
 // Normal of every coarse vertex for the Hermite stencil: the sum of the area vectors of its
 // faces (each shifted right by 2 * bits - 34 when bits > 17, so that sums over any valence
 // stay in 64 bits), scaled below 2^15.
-std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int64_t>& areas, size_t vertexCount) {
+std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int32_t>& pos, size_t vertexCount) {
   const std::vector<uint32_t>& tri = g.coarse;
   const int shift = std::max(0, 2 * g.bits - 34);
   std::vector<int64_t> n(3 * vertexCount, 0);
-  for (size_t f = 0; f < tri.size(); f += 3) {
-    int64_t fn[3] = {areas[f], areas[f + 1], areas[f + 2]};
+  for (size_t f = 0; f + 2 < tri.size(); f += 3) {
+    int64_t fn[3];
+    coarseFaceArea(g, pos, f / 3, fn);
     if (shift > 0)  // only above 17 bits
       for (int ax = 0; ax < 3; ++ax) fn[ax] = shiftTowardsZero(fn[ax], shift);
     for (size_t i = f; i < f + 3; ++i)
@@ -120,14 +120,14 @@ std::vector<int64_t> vertexNormals(const LevelGeometry& g, const std::vector<int
 // the stencil of its edge class (classStencil[edgeClass]). Edge vertices: the midpoint, the
 // butterfly or the Hermite midpoint of their edge; centres: the centroid of their face.
 template <int f>
-void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, const std::vector<int64_t>& areas,
-                       const std::vector<ResidualContext>& contexts, const int* classStencil, std::vector<int32_t>* out) {
+void coarsePredictions(const LevelGeometry& g, const std::vector<int32_t>& pos, const std::vector<ResidualContext>& contexts,
+                       const int* classStencil, std::vector<int32_t>* out) {
   const std::vector<uint32_t>& tri = g.coarse;
   const std::vector<int32_t>& splitEdge = g.level.splitEdge;
   out->resize((splitEdge.size() + g.level.centreFace.size()) * 3);
   std::vector<int64_t> normals;
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl)
-    if (classStencil[cl] == kHermite && normals.empty()) normals = vertexNormals(g, areas, pos.size() / 3);
+    if (classStencil[cl] == kHermite && normals.empty()) normals = vertexNormals(g, pos, pos.size() / 3);
   for (size_t k = 0; k < splitEdge.size(); ++k) {
     const int stencil = classStencil[contexts[k].edgeClass];
     const int32_t h = splitEdge[k];
@@ -267,7 +267,7 @@ void predict(const LevelGeometry& g, const std::vector<int32_t>& pos, uint32_t f
       const int64_t reciprocal = ((uint32_t{1} << 20) + count / 2) / count;
       int64_t d[3];
       for (int ax = 0; ax < 3; ++ax) d[ax] = floorShift((sum[ax] - count * p[ax]) * reciprocal + (int64_t{1} << 19), 20);
-      const int32_t* n = context.normal;
+      const int16_t* n = context.normal;
       const int64_t nn = int64_t{n[0]} * n[0] + int64_t{n[1]} * n[1] + int64_t{n[2]} * n[2];
       const int64_t nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];  // |nd| < 2^42
       const int64_t s = nn > 0 ? floorDiv(nd * (int64_t{2} << 16) + nn, 2 * nn) : 0;
@@ -407,7 +407,7 @@ bool sharpDihedral(const int64_t* u, const int64_t* v) {
   return uv <= 0 || 25 * uv * uv < 16 * uu * vv;
 }
 
-std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int64_t>& areas) {
+std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std::vector<int32_t>& pos) {
   std::vector<ResidualContext> out;
   out.reserve(g.level.splitEdge.size() + g.level.centreFace.size());
   auto make = [&](const int64_t* n) {
@@ -427,30 +427,32 @@ std::vector<ResidualContext> residualContexts(const LevelGeometry& g, const std:
     rc.order[2] = kAfter[axis];
     rc.flip = n[axis] < 0;
     const int shift = std::max(0, bitLength(z ? m2 : m01) - 15);
-    for (int ax = 0; ax < 3; ++ax) rc.normal[ax] = static_cast<int32_t>(shiftTowardsZero(n[ax], shift));
+    for (int ax = 0; ax < 3; ++ax) rc.normal[ax] = static_cast<int16_t>(shiftTowardsZero(n[ax], shift));
     return rc;
   };
   for (int32_t h : g.level.splitEdge) {
     // The edge's normal n: the area vectors of its one or two faces.
-    const size_t f1 = 3 * (static_cast<uint32_t>(h) / 3);
     const int32_t t = g.coarseTopo.twin[h];
-    int64_t n[3] = {areas[f1], areas[f1 + 1], areas[f1 + 2]};
-    if (t >= 0)
-      for (int ax = 0; ax < 3; ++ax) n[ax] += areas[3 * (static_cast<uint32_t>(t) / 3) + ax];
+    int64_t u[3], v[3] = {0, 0, 0};
+    coarseFaceArea(g, pos, static_cast<uint32_t>(h) / 3, u);
+    if (t >= 0) coarseFaceArea(g, pos, static_cast<uint32_t>(t) / 3, v);
+    int64_t n[3] = {u[0] + v[0], u[1] + v[1], u[2] + v[2]};
     ResidualContext c = make(n);
     if (t < 0) {
       c.edgeClass = 1;
     } else {
       // Each face's area vector scaled below 2^13, for the products of the dihedral test.
-      const size_t f2 = 3 * (static_cast<uint32_t>(t) / 3);
-      int64_t u[3] = {areas[f1], areas[f1 + 1], areas[f1 + 2]}, v[3] = {areas[f2], areas[f2 + 1], areas[f2 + 2]};
       scaleBelow(u, 13);
       scaleBelow(v, 13);
       c.edgeClass = sharpDihedral(u, v);
     }
     out.push_back(c);
   }
-  for (uint32_t f : g.level.centreFace) out.push_back(make(&areas[3 * static_cast<size_t>(f)]));
+  for (uint32_t f : g.level.centreFace) {
+    int64_t n[3];
+    coarseFaceArea(g, pos, f, n);
+    out.push_back(make(n));
+  }
   return out;
 }
 
@@ -461,13 +463,12 @@ bool encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
   const GeometryModels plainStart = models;
   const size_t count = g.level.splitEdge.size() + g.level.centreFace.size();
   const uint32_t firstNew = static_cast<uint32_t>(pos.size() / 3 - count);
-  const std::vector<int64_t> areas = coarseFaceAreas(g, pos);
-  const std::vector<ResidualContext> contexts = residualContexts(g, areas);
+  const std::vector<ResidualContext> contexts = residualContexts(g, pos);
   std::vector<int32_t> coarse[kStencilCount];
   const int stencils = midpointOnly ? 1 : kStencilCount;
   for (int st = 0; st < stencils; ++st) {
     const int uniform[GeometryModels::kEdgeClasses] = {st, st};
-    coarsePredictions<0>(g, pos, areas, contexts, uniform, &coarse[st]);
+    coarsePredictions<0>(g, pos, contexts, uniform, &coarse[st]);
   }
   // Each class's choice is judged by the cost of coding a regular sample of at most
   // kSearchSample of its vertices with a copy of the models as they stand (BitCost: the
@@ -563,9 +564,9 @@ bool encodeLevelGeometry(GeometryModels& models, const LevelGeometry& g, const s
     std::vector<int32_t>& store = mixed[f != 0];
     if (store.empty()) {
       if (f == 0)
-        coarsePredictions<0>(g, pos, areas, contexts, classStencil, &store);
+        coarsePredictions<0>(g, pos, contexts, classStencil, &store);
       else
-        coarsePredictions<kFractionBits>(g, pos, areas, contexts, classStencil, &store);
+        coarsePredictions<kFractionBits>(g, pos, contexts, classStencil, &store);
     }
     return store;
   };
@@ -642,11 +643,11 @@ namespace {
 // of the residue logic).
 template <int F>
 bool decodeVertices(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g, const LevelChoice* choice,
-                    const std::vector<ResidualContext>& contexts, const std::vector<int64_t>& areas,
-                    const FineRings& rings, uint32_t firstNew, std::vector<int32_t>* pos) {
+                    const std::vector<ResidualContext>& contexts, const FineRings& rings, uint32_t firstNew,
+                    std::vector<int32_t>* pos) {
   const int classStencil[GeometryModels::kEdgeClasses] = {choice[0].stencil, choice[1].stencil};
   std::vector<int32_t> coarse;
-  coarsePredictions<F>(g, *pos, areas, contexts, classStencil, &coarse);
+  coarsePredictions<F>(g, *pos, contexts, classStencil, &coarse);
   const size_t count = contexts.size();
   const int64_t maxq = ((int64_t{1} << g.bits) - 1) << F;
   pos->resize(pos->size() + 3 * count);
@@ -694,8 +695,7 @@ bool decodeVertices(RangeDecoder& rc, GeometryModels& models, const LevelGeometr
 
 void decodeLevelGeometryHeader(RangeDecoder& rc, GeometryModels& models, const LevelGeometry& g,
                                const std::vector<int32_t>& pos, LevelGeometryHeader* header) {
-  header->areas = coarseFaceAreas(g, pos);
-  header->contexts = residualContexts(g, header->areas);
+  header->contexts = residualContexts(g, pos);
   header->fraction = rc.decode(models.fraction) ? kFractionBits : 0;
   for (int cl = 0; cl < GeometryModels::kEdgeClasses; ++cl) {
     header->present[cl] = false;
@@ -713,8 +713,8 @@ bool decodeLevelGeometryValues(RangeDecoder& rc, GeometryModels& models, const L
   FineRings rings;
   if (choice[0].rule == kBlend || choice[1].rule == kBlend) rings.build(g.coarse, g.coarseTopo, g.level, firstNew);
   return header.fraction == 0
-             ? decodeVertices<0>(rc, models, g, choice, header.contexts, header.areas, rings, firstNew, pos)
-             : decodeVertices<kFractionBits>(rc, models, g, choice, header.contexts, header.areas, rings, firstNew, pos);
+             ? decodeVertices<0>(rc, models, g, choice, header.contexts, rings, firstNew, pos)
+             : decodeVertices<kFractionBits>(rc, models, g, choice, header.contexts, rings, firstNew, pos);
 }
 
 }  // namespace wavemesh

@@ -91,7 +91,7 @@ struct ResidualContext {
                       // meet at more than about 37 degrees, else 0; centres are 0
   uint8_t order[3];  // normal-most axis a, then (a + 1) % 3 and (a + 2) % 3
   bool flip;
-  int32_t normal[3];  // n scaled below 2^15, by axis
+  int16_t normal[3];  // n scaled below 2^15, by axis (12 bytes a context: one per new vertex)
 };
 
 // What a level uses for the new vertices of one edge class.
@@ -117,7 +117,6 @@ struct LevelGeometryHeader {
   int fraction = 0;
   LevelChoice choice[GeometryModels::kEdgeClasses];
   bool present[GeometryModels::kEdgeClasses] = {};  // classes with new vertices
-  std::vector<int64_t> areas;                          // coarse faces' area vectors
   std::vector<ResidualContext> contexts;               // per new vertex
   bool usesFineMesh() const { return wavemesh::usesFineMesh(choice, present); }
   // Whether the predictions read the fine mesh's stars (the parallelogram rule).

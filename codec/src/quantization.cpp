@@ -1,6 +1,7 @@
 #include "quantization.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace wavemesh {
@@ -25,6 +26,11 @@ Status quantizePositions(const std::vector<float>& positions, const std::vector<
   double range = 0;
   for (int a = 0; a < 3; ++a) range = std::max(range, hi[a] - lo[a]);
   const uint32_t maxq = static_cast<uint32_t>((1ull << bits) - 1);
+  // The header stores the step as a float32: a subnormal one keeps too few bits for
+  // origin + q * step to stay on the grid (below 2^-149 it is 0).
+  if (range > 0 && range / maxq < static_cast<double>(std::numeric_limits<float>::min()))
+    return Status::Error(StatusCode::kInvalidArgument, "coordinates span too little for a float grid step (extent " +
+                                                           std::to_string(range) + ")");
   const double scale = range > 0 ? maxq / range : 0.0;
   grid->bits = bits;
   for (int a = 0; a < 3; ++a) grid->origin[a] = static_cast<float>(std::isfinite(lo[a]) ? lo[a] : 0.0);

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <exception>
 #include <memory>
 #include <new>
+#include <system_error>
 #include <type_traits>
 
 #include "bit_length.h"
 #include "edge_map.h"
+#include "threads.h"
 
 namespace wavemesh {
 namespace {
@@ -897,17 +900,63 @@ std::vector<uint32_t> seedsByGeometry(const std::vector<uint32_t>& tri, const To
 }  // namespace
 
 void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint32_t vertexCount,
-                   const int32_t* positions, int effort, SimplifiedLevel* out) {
+                   const int32_t* positions, int effort, int threads, SimplifiedLevel* out) {
+  // Below this many faces a level takes a few milliseconds at most: starting threads would
+  // cost more than they save.
+  constexpr size_t kParallelFaces = 1 << 15;
+  if (!kThreadsAvailable || fine.size() < 3 * kParallelFaces) threads = 1;
   Arena arena;
+  // Two more ways (effort 1), and the one of least estimated cost kept: its children's offset
+  // bits, and for each vertex it keeps twice the mean offset bits of a child of the first way
+  // (a vertex left for the next level costs it a larger offset, and symbols). Measured on
+  // the corpus (36 meshes, 12 bits, against the first way alone): 0.985; fandisk 0.944, face
+  // 0.827; spec/compression-choices.md has the variants tried.
+  //
+  // With threads, the other ways run beside the first one, each with its seeds and arena of
+  // its own; what is kept is chosen as without them (the first way unless a later one costs
+  // strictly less, in their order), so the result is the same for every thread count. Their
+  // work is wasted where the first way turns out to be an exact 1:4 subdivision (the encoder
+  // then gives the next level one thread) or the third way is not wanted.
+  SimplifiedLevel second, third;
+  // Ways 2 and 3 (1 and 2 here) started on threads: as many as the threads allow.
+  int extra = 0;
+#if WAVEMESH_HAS_THREADS
+  std::thread workers[2];
+  std::exception_ptr failed[2];  // what a worker threw (std::bad_alloc), thrown again here
+  // Joined on every return, and if the first way throws.
+  struct Joiner {
+    std::thread* t;
+    ~Joiner() {
+      for (int k = 0; k < 2; ++k)
+        if (t[k].joinable()) t[k].join();
+    }
+  } joiner{workers};
+  const int started = effort < 1 ? 0 : std::min(threads, 3) - 1;
+  for (; extra < started; ++extra) {
+    SimplifiedLevel* result = extra == 0 ? &second : &third;
+    std::exception_ptr* error = &failed[extra];
+    const bool far = extra == 1;
+    try {
+      workers[extra] = std::thread([&fine, &topo, vertexCount, positions, result, error, far] {
+        try {
+          const std::vector<uint32_t> seeds = seedsByGeometry(fine, topo, positions);
+          Arena own;
+          Simplifier(fine, topo, vertexCount, positions, Strategy{&seeds, far}, &own).run(result);
+        } catch (...) {
+          *error = std::current_exception();
+        }
+      });
+    } catch (const std::system_error&) {  // no thread to be had: this one does the rest
+      break;
+    }
+  }
+#else
+  (void)threads;
+#endif
   Simplifier(fine, topo, vertexCount, positions, Strategy{}, &arena).run(out);
   // An exact 1:4 subdivision (every coarse face split into 4, no centre) costs one flag:
   // nothing can beat it.
   if (effort < 1 || (out->centres.empty() && fine.size() == 4 * out->coarse.size())) return;
-  // Two more ways, and the one of least estimated cost kept: its children's offset bits, and
-  // for each vertex it keeps twice the mean offset bits of a child of the first way (a
-  // vertex left for the next level costs it a larger offset, and symbols). Measured on the
-  // corpus (36 meshes, 12 bits, against the first way alone): 0.985; fandisk 0.944, face
-  // 0.827; spec/compression-choices.md has the variants tried.
   auto cost = [&](const SimplifiedLevel& l, uint64_t offsets, uint64_t meanQ8) {
     const uint64_t kept = vertexCount - l.children.size() - l.centres.size();
     return (offsets << 8) + 2 * meanQ8 * kept;
@@ -921,13 +970,26 @@ void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint
   // with one diagonal in 1000 flipped and one vertex in 32 moved off the plane by up to 1.35
   // spacings: 24 % larger than the first way alone without this rule, 0.5 % smaller with it.)
   const bool nearlyRegular = 2 * fine.size() >= 7 * out->coarse.size();
-  SimplifiedLevel other;
-  const std::vector<uint32_t> seeds = seedsByGeometry(fine, topo, positions);
-  for (const Strategy strategy : {Strategy{&seeds, false}, Strategy{&seeds, true}}) {
-    if (strategy.keepFarVertices && nearlyRegular) continue;
-    Simplifier(fine, topo, vertexCount, positions, strategy, &arena).run(&other);
-    const uint64_t c = cost(other, offsetBits(other, positions), meanQ8);
-    if (c < best) best = c, std::swap(*out, other);
+  // Ways 1 and 2 of `other` (the second and third of the level): those this thread runs
+  // first, then those of the workers, then the choice in their order.
+  SimplifiedLevel* other[3] = {nullptr, &second, &third};
+  auto wanted = [nearlyRegular](int way) { return way == 1 || !nearlyRegular; };
+  std::vector<uint32_t> seeds;
+  for (int way = extra + 1; way <= 2; ++way) {
+    if (!wanted(way)) continue;
+    if (seeds.empty()) seeds = seedsByGeometry(fine, topo, positions);
+    Simplifier(fine, topo, vertexCount, positions, Strategy{&seeds, way == 2}, &arena).run(other[way]);
+  }
+#if WAVEMESH_HAS_THREADS
+  for (int way = 1; way <= extra; ++way) {
+    workers[way - 1].join();
+    if (failed[way - 1]) std::rethrow_exception(failed[way - 1]);
+  }
+#endif
+  for (int way = 1; way <= 2; ++way) {
+    if (!wanted(way)) continue;
+    const uint64_t c = cost(*other[way], offsetBits(*other[way], positions), meanQ8);
+    if (c < best) best = c, std::swap(*out, *other[way]);
   }
 }
 

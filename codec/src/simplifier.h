@@ -39,7 +39,9 @@ struct SimplifiedLevel {
 // level is simplified once, seeds in face order; with 1 also with seeds in order of how close
 // their children are to the middle of their edges, and once more like that but leaving the
 // vertices far from the middle of their edge, and the one of least estimated cost is kept.
+// `threads` (>= 1) bounds the threads used, this one included: with 2 or 3, the other ways run
+// beside the first on large levels. The result does not depend on it.
 void simplifyLevel(const std::vector<uint32_t>& fine, const Topology& topo, uint32_t vertexCount,
-                   const int32_t* positions, int effort, SimplifiedLevel* out);
+                   const int32_t* positions, int effort, int threads, SimplifiedLevel* out);
 
 }  // namespace wavemesh

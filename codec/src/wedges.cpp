@@ -44,7 +44,7 @@ bool triangleParameters(const int32_t* pos, uint32_t a, uint32_t b, uint32_t c, 
   auto fixedPoint = [&det](__int128 num) {
     const __int128 x = num * (__int128{1} << kFraction);
     __int128 q = x / det;
-    if (x % det != 0 && x < 0) --q;  // floor (det > 0)
+    if (x < 0 && q * det != x) --q;  // floor (det > 0); one 128-bit division, not two
     const __int128 limit = __int128{1} << 20;
     return static_cast<int64_t>(q < -limit ? -limit : q > limit ? limit : q);
   };
@@ -57,6 +57,13 @@ int32_t clampToInt32(int64_t x) { return static_cast<int32_t>(std::clamp<int64_t
 
 // The parents' wedge tuples, most alike first (stable: mixed-radix order on ties).
 int parentTuples(const AttributeChannels& ac, const WedgeTable& t, const Parents& p, Tuple* out) {
+  bool single = true;
+  for (int i = 0; i < p.count; ++i) single = single && t.count[p.id[i]] == 1;
+  if (single) {  // one tuple: its distance orders nothing
+    for (int i = 0; i < p.count; ++i) out->w[i] = t.first[p.id[i]];
+    out->distance = 0;
+    return 1;
+  }
   Tuple all[kMaxEnumerated];
   int n = 0;
   uint32_t digit[3] = {0, 0, 0};
@@ -121,8 +128,7 @@ void prepare(const AttributeChannels& ac, const WedgeTable& t, const Parents& p,
   vc->tupleCount = p.count > 0 ? parentTuples(ac, t, p, vc->tuples) : 0;
   vc->triangles = 0;
   // The parameters only for an attribute that reads them (none, for positions alone).
-  const bool anyParametric = std::any_of(ac.layouts.begin(), ac.layouts.end(), parametric);
-  if (p.count > 0 && g.positions && anyParametric) {
+  if (p.count > 0 && g.positions && ac.anyParametric) {
     const uint32_t c = p.count == 3 ? p.id[2] : p.opposite;
     if (triangleParameters(g.positions, p.id[0], p.id[1], c, g.vertex, &vc->s, &vc->t)) {
       for (int i = 0; i < vc->tupleCount && i < kParametricTuples; ++i) {
@@ -251,6 +257,7 @@ void AttributeChannels::build(const std::vector<AttributeLayout>& l) {
     channels += a.channels;
     for (int c = 0; c < a.channels; ++c) shift.push_back(channelShift(a));
   }
+  anyParametric = std::any_of(layouts.begin(), layouts.end(), parametric);
 }
 
 uint64_t wedgeDistance(const AttributeChannels& ac, const int32_t* a, const int32_t* b) {
@@ -264,23 +271,37 @@ uint64_t wedgeDistance(const AttributeChannels& ac, const int32_t* a, const int3
 
 void cornerWedges(const AttributeChannels& ac, const WedgeTable& t, const uint32_t* v, uint32_t* out) {
   const uint32_t n[3] = {t.count[v[0]], t.count[v[1]], t.count[v[2]]};
+  const uint32_t first[3] = {t.first[v[0]], t.first[v[1]], t.first[v[2]]};
   if (n[0] == 1 && n[1] == 1 && n[2] == 1) {
-    for (int i = 0; i < 3; ++i) out[i] = t.first[v[i]];
+    std::copy(first, first + 3, out);
     return;
   }
-  uint32_t digit[3] = {0, 0, 0}, best[3] = {0, 0, 0};
+  // The combinations (i, j, k) in mixed-radix order, k the fastest digit. Each pair's
+  // distance is computed once, not once per combination: d01 when k restarts, d20 on the
+  // first pass over k of each i, d12 on the pass with i = 0 (its index j n2 + k is below
+  // 64: the try count while i = 0, and n1 n2 < 64 once i > 0).
+  auto distance = [&](int a, uint32_t x, int b, uint32_t y) {
+    return wedgeDistance(ac, t.value(first[a] + x), t.value(first[b] + y));
+  };
+  uint64_t d12[kMaxEnumerated], d20[kMaxEnumerated], d01 = 0;
+  uint32_t i = 0, j = 0, k = 0, best[3] = {0, 0, 0};
   uint64_t bestDistance = UINT64_MAX;
   for (int tried = 0; tried < kMaxEnumerated; ++tried) {
-    uint32_t w[3];
-    for (int i = 0; i < 3; ++i) w[i] = t.first[v[i]] + digit[i];
-    const uint64_t d = wedgeDistance(ac, t.value(w[0]), t.value(w[1])) + wedgeDistance(ac, t.value(w[1]), t.value(w[2])) +
-                       wedgeDistance(ac, t.value(w[2]), t.value(w[0]));
-    if (d < bestDistance) bestDistance = d, std::copy(w, w + 3, best);
-    int i = 2;
-    while (i >= 0 && ++digit[i] == n[i]) digit[i--] = 0;
-    if (i < 0) break;
+    if (k == 0) d01 = distance(0, i, 1, j);
+    if (j == 0) d20[k] = distance(2, k, 0, i);
+    const uint32_t jk = j * n[2] + k;
+    if (i == 0) d12[jk] = distance(1, j, 2, k);
+    const uint64_t d = d01 + d12[jk] + d20[k];
+    if (d < bestDistance) bestDistance = d, best[0] = i, best[1] = j, best[2] = k;
+    if (++k == n[2]) {
+      k = 0;
+      if (++j == n[1]) {
+        j = 0;
+        if (++i == n[0]) break;
+      }
+    }
   }
-  std::copy(best, best + 3, out);
+  for (int c = 0; c < 3; ++c) out[c] = first[c] + best[c];
 }
 
 void WedgeModels::init(const AttributeChannels& ac) {
@@ -308,16 +329,25 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
 }
 
 std::vector<uint32_t> finalCorners(const std::vector<uint32_t>& triangles, const std::vector<uint32_t>& owner,
-                                   uint32_t extras, const std::vector<uint32_t>& sideTriangles) {
+                                   uint32_t extras, const std::vector<uint32_t>& sideTriangles,
+                                   const std::vector<uint32_t>* wedgeOf) {
   const uint32_t decoded = static_cast<uint32_t>(owner.size());
   std::vector<uint32_t> sideOwner;  // the side data's numbering -> owner
-  for (uint32_t v = 0; v < decoded; ++v)
-    if (owner[v] == v) sideOwner.push_back(v);
-  for (uint32_t e = 0; e < extras; ++e) sideOwner.push_back(decoded + e);
-  std::vector<uint32_t> corners;
-  corners.reserve(triangles.size() + sideTriangles.size());
-  for (uint32_t v : triangles) corners.push_back(owner[v]);
-  for (uint32_t o : sideTriangles) corners.push_back(sideOwner[o]);
+  if (!sideTriangles.empty()) {
+    for (uint32_t v = 0; v < decoded; ++v)
+      if (owner[v] == v) sideOwner.push_back(v);
+    for (uint32_t e = 0; e < extras; ++e) sideOwner.push_back(decoded + e);
+  }
+  std::vector<uint32_t> corners(triangles.size() + sideTriangles.size());
+  uint32_t* out = corners.data();
+  if (wedgeOf) {
+    const uint32_t* w = wedgeOf->data();
+    for (uint32_t v : triangles) *out++ = w[owner[v]];
+    for (uint32_t o : sideTriangles) *out++ = w[sideOwner[o]];
+  } else {
+    for (uint32_t v : triangles) *out++ = owner[v];
+    for (uint32_t o : sideTriangles) *out++ = sideOwner[o];
+  }
   return corners;
 }
 
@@ -333,18 +363,30 @@ bool wantsNormals(const AttributeChannels& ac) {
   return false;
 }
 
-void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t first, uint32_t count,
-                      std::vector<VertexGeometry>* out) {
-  out->assign(count, VertexGeometry());
+void NewVertexFaces::build(const std::vector<uint32_t>& triangles, uint32_t firstNew, uint32_t newCount) {
+  first = firstNew;
+  count = newCount;
+  start.assign(size_t{count} + 1, 0);
+  auto isNew = [&](uint32_t v) { return v >= first && v - first < count; };
+  for (size_t c = 0; c < triangles.size() - triangles.size() % 3; ++c)
+    if (isNew(triangles[c])) ++start[triangles[c] - first + 1];
+  for (uint32_t i = 0; i < count; ++i) start[i + 1] += start[i];
+  faces.resize(start[count]);
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (size_t c = 0; c < triangles.size() - triangles.size() % 3; ++c)
+    if (isNew(triangles[c])) faces[fill[triangles[c] - first]++] = static_cast<uint32_t>(c / 3);
+}
+
+void NewVertexFaces::geometry(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t i,
+                              VertexGeometry* g) const {
   auto parallel = [](const int64_t* a, const int64_t* b) {
     const __int128 c0 = __int128{a[1]} * b[2] - __int128{a[2]} * b[1], c1 = __int128{a[2]} * b[0] - __int128{a[0]} * b[2],
                    c2 = __int128{a[0]} * b[1] - __int128{a[1]} * b[0];
     const __int128 dot = __int128{a[0]} * b[0] + __int128{a[1]} * b[1] + __int128{a[2]} * b[2];
     return c0 == 0 && c1 == 0 && c2 == 0 && dot > 0;
   };
-  for (size_t f = 0; f + 2 < triangles.size(); f += 3) {
-    const uint32_t* v = &triangles[f];
-    if (v[0] < first && v[1] < first && v[2] < first) continue;
+  for (uint32_t k = start[i]; k < start[i + 1]; ++k) {
+    const uint32_t* v = &triangles[3 * size_t{faces[k]}];
     int64_t e1[3], e2[3];
     for (int ax = 0; ax < 3; ++ax) {
       e1[ax] = int64_t{positions[3 * size_t{v[1]} + ax]} - positions[3 * size_t{v[0]} + ax];
@@ -352,15 +394,19 @@ void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* pos
     }
     const int64_t n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
     if (n[0] == 0 && n[1] == 0 && n[2] == 0) continue;
-    for (int k = 0; k < 3; ++k) {
-      if (v[k] < first || v[k] - first >= count) continue;
-      VertexGeometry& g = (*out)[v[k] - first];
-      for (int ax = 0; ax < 3; ++ax) g.normal[ax] += n[ax];
-      bool known = false;
-      for (int i = 0; i < g.faces && !known; ++i) known = parallel(g.face[i], n);
-      if (!known && g.faces < VertexGeometry::kFaces) std::copy(n, n + 3, g.face[g.faces++]);
-    }
+    for (int ax = 0; ax < 3; ++ax) g->normal[ax] += n[ax];
+    bool known = false;
+    for (int f = 0; f < g->faces && !known; ++f) known = parallel(g->face[f], n);
+    if (!known && g->faces < VertexGeometry::kFaces) std::copy(n, n + 3, g->face[g->faces++]);
   }
+}
+
+void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t first, uint32_t count,
+                      std::vector<VertexGeometry>* out) {
+  NewVertexFaces faces;
+  faces.build(triangles, first, count);
+  out->assign(count, VertexGeometry());
+  for (uint32_t i = 0; i < count; ++i) faces.geometry(triangles, positions, i, &(*out)[i]);
 }
 
 void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,

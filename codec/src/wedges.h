@@ -33,6 +33,7 @@ struct AttributeChannels {
   std::vector<int> first;  // per attribute: its first channel
   std::vector<int> shift;  // per channel: channelShift of its attribute
   int channels = 0;
+  bool anyParametric = false;  // an attribute predicted in the coarse triangle's plane (wedges.cpp)
 
   void build(const std::vector<AttributeLayout>& l);
 };
@@ -90,6 +91,20 @@ struct VertexGeometry {
   int faces = 0;
 };
 
+// The faces of `triangles` around each of the vertices first .. first + count - 1, in
+// triangle order (a face once per corner at such a vertex), from which geometry() gives the
+// VertexGeometry normals of the i-th of them: on demand, instead of a table of every new
+// vertex's (about 180 bytes each, most of a level's attribute decoding time to fill).
+struct NewVertexFaces {
+  uint32_t first = 0, count = 0;
+  std::vector<uint32_t> start;  // count + 1 offsets into faces
+  std::vector<uint32_t> faces;  // face ids
+
+  void build(const std::vector<uint32_t>& triangles, uint32_t firstNew, uint32_t newCount);
+  // Adds the normals of vertex first + i to *g (g->normal and g->face, g->faces from 0).
+  void geometry(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t i, VertexGeometry* g) const;
+};
+
 // The VertexGeometry normals of vertices first .. first + count - 1 of `triangles`.
 void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t first, uint32_t count,
                       std::vector<VertexGeometry>* out);
@@ -105,9 +120,12 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
 // The last level's corner list (spec 8.3, FinalCorners): the corners of the manifold
 // triangles through `owner` (decoded vertex -> the vertex owning its wedges), then those of
 // the side triangles, whose ids number the vertices that are their own owner, in order, then
-// the `extras` extra vertices (decoded ids owner.size() ..).
+// the `extras` extra vertices (decoded ids owner.size() ..). With `wedgeOf`, each corner is
+// replaced by (*wedgeOf)[corner]: for a stream without attributes, the wedge of each vertex
+// gives the corners' wedges at once.
 std::vector<uint32_t> finalCorners(const std::vector<uint32_t>& triangles, const std::vector<uint32_t>& owner,
-                                   uint32_t extras, const std::vector<uint32_t>& sideTriangles);
+                                   uint32_t extras, const std::vector<uint32_t>& sideTriangles,
+                                   const std::vector<uint32_t>* wedgeOf = nullptr);
 
 // Encoder: appends vertex `v` (its wedges' channels in `values`, `n` wedges) to the table
 // and codes it; `previous` is the wedge before it for a vertex without parents (or -1).

@@ -1,11 +1,13 @@
 // The decode pass: EXT_wavemesh_compression (at full resolution or at a coarse level) and
 // KHR_draco_mesh_compression primitives expanded into plain accessors.
 #include <algorithm>
+#include <exception>
 #include <map>
 #include <string>
 
 #include "accessor_data.h"
 #include "draco_bridge.h"
+#include "parallel.h"
 #include "passes.h"
 #include "primitive_data.h"
 #include "workspace.h"
@@ -21,21 +23,77 @@ bool hasExtension(const Json& p, const char* name) {
   return p.contains("extensions") && p["extensions"].is_object() && p["extensions"].contains(name);
 }
 
+// What one group of primitives needs and gives; the decode pass runs in three steps as the
+// encode pass does (encode_asset.cpp): the streams are found and checked in group order on
+// the caller's thread, decoded side by side, and written back in group order on the
+// caller's thread, a failure thrown again when the writing reaches its group.
+struct Job {
+  bool wavemesh = false, draco = false;
+  std::exception_ptr error;            // thrown while reading or decoding; thrown again in order
+  std::vector<Issue> warnings;         // pushed when the writing reaches the group
+  const std::vector<uint8_t>* stream = nullptr;
+  std::string pointer;                 // of the extension
+  // Wavemesh
+  wavemesh::StreamInfo info;
+  int level = 0;
+  wavemesh::DecodedMesh mesh;
+  // Draco
+  std::vector<std::string> semantics;
+  std::vector<DracoOutput> outputs;
+  size_t points = 0;
+  std::vector<uint32_t> faces;
+};
+
 class Decoder {
  public:
-  Decoder(Workspace& ws, const DecodeOptions& options, Report* report)
-      : ws_(ws), options_(options), report_(report), uses_(ws.json()) {}
+  Decoder(Workspace& ws, const DecodeOptions& options, Report* report, const KeptPrimitives& keep)
+      : ws_(ws), options_(options), report_(report), keep_(keep), uses_(ws.json()) {}
 
   void run() {
-    for (const std::vector<PrimitiveRef>& group : groupPrimitives(ws_.json())) {
-      const Json& p = primitiveJson(ws_.json(), group[0]);
-      const bool wavemesh = hasExtension(p, kExtensionName), draco = hasExtension(p, kDracoExtensionName);
-      if (wavemesh && draco)
-        fail("UNSUPPORTED_FEATURE", group[0].pointer, "a primitive with both EXT_wavemesh_compression and KHR_draco_mesh_compression");
+    const std::vector<std::vector<PrimitiveRef>> groups = groupPrimitives(ws_.json());
+    std::vector<Job> jobs(groups.size());
+    // 1. The streams, up to the first group that fails.
+    size_t reached = groups.size();
+    std::vector<size_t> decoded;  // the groups to decode
+    for (size_t g = 0; g < groups.size() && reached == groups.size(); ++g) {
+      Job& job = jobs[g];
+      if (keep_.count(groups[g][0].pointer)) continue;  // left compressed, as it is
+      try {
+        const Json& p = primitiveJson(ws_.json(), groups[g][0]);
+        job.wavemesh = hasExtension(p, kExtensionName);
+        job.draco = hasExtension(p, kDracoExtensionName);
+        if (job.wavemesh && job.draco)
+          fail("UNSUPPORTED_FEATURE", groups[g][0].pointer, "a primitive with both EXT_wavemesh_compression and KHR_draco_mesh_compression");
+        if (job.wavemesh) readWavemesh(groups[g], &job);
+        if (job.draco) readDraco(groups[g], &job);
+      } catch (...) {
+        job.error = std::current_exception();
+        reached = g + 1;
+      }
+      if (!job.error && (job.wavemesh || job.draco)) decoded.push_back(g);
+    }
+    // 2. The decoding, the largest streams first.
+    std::stable_sort(decoded.begin(), decoded.end(),
+                     [&](size_t a, size_t b) { return jobs[a].stream->size() > jobs[b].stream->size(); });
+    runJobs(decoded, resolveThreads(options_.threads), [&](size_t g) {
+      try {
+        if (jobs[g].wavemesh) decodeWavemesh(&jobs[g]);
+        if (jobs[g].draco) decodeDraco(&jobs[g]);
+      } catch (...) {
+        jobs[g].error = std::current_exception();
+      }
+    });
+    // 3. The accessors, in group order.
+    for (size_t g = 0; g < reached; ++g) {
+      const std::vector<PrimitiveRef>& group = groups[g];
+      Job& job = jobs[g];
+      report_->warnings.insert(report_->warnings.end(), job.warnings.begin(), job.warnings.end());
+      if (job.error) std::rethrow_exception(job.error);
       PrimitiveReport r;
       r.action = "uncompressed";
-      if (wavemesh) decodeWavemesh(group, &r);
-      if (draco) decodeDraco(group, &r);
+      if (job.wavemesh) writeWavemesh(group, &job, &r);
+      if (job.draco) writeDraco(group, &job, &r);
+      job = Job();  // its memory back
       for (const PrimitiveRef& ref : group) {
         r.mesh = static_cast<int>(ref.mesh);
         r.primitive = static_cast<int>(ref.primitive);
@@ -106,13 +164,16 @@ class Decoder {
     return f;
   }
 
-  void decodeWavemesh(const std::vector<PrimitiveRef>& group, PrimitiveReport* r) {
+  // Wavemesh, step 1: the stream and its level index, and the level to decode.
+  void readWavemesh(const std::vector<PrimitiveRef>& group, Job* job) {
     const PrimitiveRef& ref = group[0];
     const std::string ptr = ref.pointer + "/extensions/" + kExtensionName;
+    job->pointer = ptr;
     size_t view = 0;
     const Json& e = extensionOf(ref, kExtensionName, ptr, &view);
     const std::vector<uint8_t>& stream = ws_.viewBytes(view);
-    wavemesh::StreamInfo info;
+    job->stream = &stream;
+    wavemesh::StreamInfo& info = job->info;
     wavemesh::Status s = wavemesh::readInfo(stream.data(), stream.size(), &info);
     if (!s.ok()) fail("STREAM_INVALID", ptr, "not a Wavemesh stream: " + statusText(s));
     if (e.contains("levels")) {
@@ -126,16 +187,29 @@ class Decoder {
                                                     " levels, " + std::to_string(stream.size()) + " bytes)");
     }
     const int last = static_cast<int>(info.levels.size()) - 1;
-    int level = last;
+    job->level = last;
     if (options_.level >= 0) {
-      level = std::min(options_.level, last);
+      job->level = std::min(options_.level, last);
       if (options_.level > last)
-        report_->warnings.push_back(Issue{"LEVEL_CLAMPED", ref.pointer,
-                                          "has levels 0.." + std::to_string(last) + "; decoded in full"});
+        job->warnings.push_back(Issue{"LEVEL_CLAMPED", ref.pointer, "has levels 0.." + std::to_string(last) + "; decoded in full"});
     }
-    wavemesh::DecodedMesh mesh;
-    s = wavemesh::decode(stream.data(), stream.size(), &mesh, level);
-    if (!s.ok()) fail("STREAM_INVALID", ptr, "level " + std::to_string(level) + " does not decode: " + statusText(s));
+  }
+
+  // Wavemesh, step 2 (on any thread).
+  static void decodeWavemesh(Job* job) {
+    const wavemesh::Status s = wavemesh::decode(job->stream->data(), job->stream->size(), &job->mesh, job->level);
+    if (!s.ok()) fail("STREAM_INVALID", job->pointer, "level " + std::to_string(job->level) + " does not decode: " + statusText(s));
+  }
+
+  // Wavemesh, step 3.
+  void writeWavemesh(const std::vector<PrimitiveRef>& group, Job* job, PrimitiveReport* r) {
+    const PrimitiveRef& ref = group[0];
+    const std::string& ptr = job->pointer;
+    const Json& e = primitiveJson(ws_.json(), ref)["extensions"][kExtensionName];
+    const wavemesh::StreamInfo& info = job->info;
+    const int last = static_cast<int>(info.levels.size()) - 1;
+    const int level = job->level;
+    const wavemesh::DecodedMesh& mesh = job->mesh;
     const size_t position = positionAccessor(ref);
     const Json& p = primitiveJson(ws_.json(), ref);
     checkVertexCounts(ws_.json(), p, info.vertices, ref.pointer);
@@ -188,19 +262,19 @@ class Decoder {
     r->action = "wavemesh";
     r->vertices = static_cast<uint32_t>(mesh.mesh.vertexCount());
     r->triangles = static_cast<uint32_t>(mesh.mesh.triangleCount());
-    r->bytes = stream.size();
+    r->bytes = job->stream->size();
     r->levels = last + 1;
     finishPrimitive(group, ordered, targets, indices, kExtensionName);
   }
 
-  void decodeDraco(const std::vector<PrimitiveRef>& group, PrimitiveReport* r) {
+  // Draco, step 1: the attributes the stream holds and their formats.
+  void readDraco(const std::vector<PrimitiveRef>& group, Job* job) {
     const PrimitiveRef& ref = group[0];
     const std::string ptr = ref.pointer + "/extensions/" + kDracoExtensionName;
+    job->pointer = ptr;
     size_t view = 0;
     const Json& e = extensionOf(ref, kDracoExtensionName, ptr, &view);
     const Json& p = primitiveJson(ws_.json(), ref);
-    std::vector<std::string> semantics;
-    std::vector<DracoOutput> outputs;
     for (auto& [semantic, index] : p["attributes"].items()) {
       if (!e["attributes"].contains(semantic)) continue;
       const Json& id = e["attributes"][semantic];
@@ -210,15 +284,25 @@ class Decoder {
           static_cast<size_t>(index.get<int64_t>()) >= arrayOrEmpty(ws_.json(), "accessors").size())
         fail("PRIMITIVE_INVALID", ref.pointer + "/attributes/" + semantic, "not an accessor index");
       const size_t a = index.get<size_t>();
-      semantics.push_back(semantic);
-      outputs.push_back({static_cast<uint32_t>(id.get<int64_t>()),
-                         elementFormat(ws_.json()["accessors"][a], pointerOf("accessors", a)), {}});
+      job->semantics.push_back(semantic);
+      job->outputs.push_back({static_cast<uint32_t>(id.get<int64_t>()),
+                              elementFormat(ws_.json()["accessors"][a], pointerOf("accessors", a)), {}});
     }
-    const std::vector<uint8_t>& stream = ws_.viewBytes(view);
-    size_t points = 0;
-    std::vector<uint32_t> faces;
+    job->stream = &ws_.viewBytes(view);
+  }
+
+  // Draco, step 2 (on any thread).
+  static void decodeDraco(Job* job) {
     std::string why;
-    if (!dracoDecode(stream.data(), stream.size(), &outputs, &points, &faces, &why)) fail("STREAM_INVALID", ptr, why);
+    if (!dracoDecode(job->stream->data(), job->stream->size(), &job->outputs, &job->points, &job->faces, &why))
+      fail("STREAM_INVALID", job->pointer, why);
+  }
+
+  // Draco, step 3.
+  void writeDraco(const std::vector<PrimitiveRef>& group, Job* job, PrimitiveReport* r) {
+    const Json& p = primitiveJson(ws_.json(), group[0]);
+    const std::vector<std::string>& semantics = job->semantics;
+    const std::vector<DracoOutput>& outputs = job->outputs;
     AccessorEditor editor(ws_, uses_, group);
     Json attributes = p["attributes"];
     for (size_t i = 0; i < semantics.size(); ++i) {
@@ -226,23 +310,28 @@ class Decoder {
       editor.setData(index, outputs[i].dense, outputs[i].format, Storage::kMain, kArrayBuffer, semantics[i] == "POSITION");
       attributes[semantics[i]] = index;
     }
-    const size_t indices = editor.writeIndices(faces, points, Storage::kMain);
+    const size_t indices = editor.writeIndices(job->faces, job->points, Storage::kMain);
     r->action = "draco";
-    r->vertices = static_cast<uint32_t>(points);
-    r->triangles = static_cast<uint32_t>(faces.size() / 3);
-    r->bytes = stream.size();
+    r->vertices = static_cast<uint32_t>(job->points);
+    r->triangles = static_cast<uint32_t>(job->faces.size() / 3);
+    r->bytes = job->stream->size();
     finishPrimitive(group, attributes, Json(), indices, kDracoExtensionName);
   }
 
   Workspace& ws_;
   const DecodeOptions& options_;
   Report* report_;
+  const KeptPrimitives& keep_;
   AccessorUses uses_;
 };
 
 }  // namespace
 
 void decodeInPlace(Asset* asset, const DecodeOptions& options, Report* report) {
+  decodeInPlace(asset, options, report, KeptPrimitives());
+}
+
+void decodeInPlace(Asset* asset, const DecodeOptions& options, Report* report, const KeptPrimitives& keep) {
   bool compressed = false;
   for (const PrimitiveRef& ref : listPrimitives(asset->json)) {
     const Json& p = primitiveJson(asset->json, ref);
@@ -260,7 +349,7 @@ void decodeInPlace(Asset* asset, const DecodeOptions& options, Report* report) {
     return;
   }
   Workspace ws(asset);
-  Decoder decoder(ws, options, report);
+  Decoder decoder(ws, options, report, keep);
   decoder.run();
   ws.finish();
   for (const char* name : {kExtensionName, kDracoExtensionName}) {
@@ -277,6 +366,8 @@ void decodeInPlace(Asset* asset, const DecodeOptions& options, Report* report) {
 }  // namespace detail
 
 Status decodeAsset(Asset* asset, const DecodeOptions& options, Report* report) {
+  if (options.threads < 0)
+    return Status::Error("INVALID_ARGUMENT", "", "threads must be 0 (the machine's cores) or more, not " + std::to_string(options.threads));
   return detail::runOnCopy(&detail::decodeInPlace, asset, options, report);
 }
 

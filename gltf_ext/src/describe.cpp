@@ -2,6 +2,7 @@
 // geometry through Wavemesh and Draco, sizes and decode times).
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include "accessor_data.h"
 #include "draco_bridge.h"
@@ -28,16 +29,26 @@ uint64_t trianglesDrawn(int mode, uint64_t count) {
   return 0;
 }
 
+// The calling thread's CPU time in milliseconds (user and system): other processes on a
+// shared machine barely move it, and each timed decode runs on this thread alone. The wall
+// clock where the system has no per-thread CPU clock.
+double threadMs() {
+#ifdef CLOCK_THREAD_CPUTIME_ID
+  timespec t;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) == 0) return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+#endif
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 // Median time of `run` in milliseconds: at least 3 runs, more while under ~100 ms in total.
 template <typename F>
 double medianMs(F&& run) {
-  using Clock = std::chrono::steady_clock;
   std::vector<double> times;
   double total = 0;
   while (times.size() < 3 || (total < 100.0 && times.size() < 201)) {
-    const Clock::time_point start = Clock::now();
+    const double start = threadMs();
     run();
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    const double ms = threadMs() - start;
     times.push_back(ms);
     total += ms;
   }
@@ -155,7 +166,9 @@ const char* streamOf(const Asset& a, const PrimitiveRef& ref, std::vector<uint8_
 void compareInto(const Asset& asset, const EncodeOptions& options, AssetComparison* out) {
   Asset plain = asset;
   Report report;
-  decodeInPlace(&plain, DecodeOptions{}, &report);
+  DecodeOptions decodeOptions;
+  decodeOptions.threads = options.threads;
+  decodeInPlace(&plain, decodeOptions, &report);
   *out = AssetComparison();
   const std::vector<PrimitiveRef> all = listPrimitives(plain.json);
   std::vector<PrimitiveRef> firsts;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,12 @@ namespace detail {
 
 void decodeInPlace(Asset* asset, const DecodeOptions& options, Report* report);
 void encodeInPlace(Asset* asset, const EncodeOptions& options, Report* report);
+
+// Primitive groups both passes leave exactly as they are, by the JSON pointer of the group's
+// first primitive, each with the warning the encoder gives for it: the KHR_draco_mesh_
+// compression primitives encodeInPlace keeps (EncodeOptions::keep_smaller_draco).
+using KeptPrimitives = std::map<std::string, std::string>;
+void decodeInPlace(Asset* asset, const DecodeOptions& options, Report* report, const KeptPrimitives& keep);
 
 // What a public entry point does around its pass: clears `report` (or uses a local one when
 // it is null), runs `pass` on a copy of *asset and keeps the copy only when the pass succeeds.

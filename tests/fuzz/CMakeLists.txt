@@ -28,7 +28,8 @@ foreach(target ${WAVEMESH_FUZZ_TARGETS})
   add_dependencies(wavemesh_fuzz_targets ${target})
 endforeach()
 
-# The seed maker (an ordinary program, built with the same flags).
+# The seed maker (an ordinary program, built with the same flags; the generated meshes of
+# its attribute seeds come from tests/support).
 add_executable(wavemesh-make-fuzz-seeds make_fuzz_seeds.cpp)
-target_link_libraries(wavemesh-make-fuzz-seeds PRIVATE wavemesh wavemesh_gltf wavemesh_meshio)
+target_link_libraries(wavemesh-make-fuzz-seeds PRIVATE wavemesh wavemesh_gltf wavemesh_meshio wavemesh_test_support)
 add_dependencies(wavemesh_fuzz_targets wavemesh-make-fuzz-seeds)

@@ -325,8 +325,11 @@ describe('glTF-Transform against gltf-transcode', { skip: !haveTranscoder && 'gl
     test(`(b) writes the streams gltf-transcode encode writes: ${label}`, async (t) => {
       const why = await cannotRead(input);
       if (why) return t.skip(why);
-      const native = join(dir, `${name}-native.glb`);
-      if (!existsSync(native)) transcode('encode', input, native);
+      // wavemesh() re-encodes every primitive, Draco ones included: gltf-transcode does so
+      // with --replace-draco (by default it keeps a Draco primitive that Wavemesh would not
+      // make smaller).
+      const native = join(dir, `${name}-native-replaced.glb`);
+      transcode('encode', input, native, '--replace-draco');
       const doc = await readInput(plain, input);
       await doc.transform(wavemesh());
       const written = join(dir, `${name}-js.${outputExtension(doc)}`);

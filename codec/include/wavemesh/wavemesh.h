@@ -124,11 +124,26 @@ struct EncodeOptions {
   // decoded mesh then has one vertex per distinct (position, attributes) pair. Off, every
   // input vertex stays a vertex of its own.
   bool weld = false;
-  // Called now and then with the fraction of the work done (0..1); may be empty.
+  // Threads the encoder may use, the caller's included: 0 (the default) is the machine's
+  // cores (std::thread::hardware_concurrency), 1 only the caller's thread. With effort 1,
+  // the second and third ways of simplifying a large level then run beside the first (at most
+  // three threads are of use; small levels always take one). On a million-vertex mesh they
+  // are about 40 % of the one-thread encoding time, so the ideal is about 0.8 times that time
+  // with two threads and 0.6 with three. The stream is byte for byte the same whatever the
+  // count. A build without threads (WebAssembly without pthreads, or the CMake option
+  // WAVEMESH_THREADS=OFF) always uses one.
+  int threads = 0;
+  // Called now and then with the fraction of the work done (0..1), always from the thread
+  // that called encode; may be empty.
   std::function<void(double)> progress;
 };
 
 // Figures of one level of a stream, level 0 being the base mesh.
+// The threads a `threads` option (EncodeOptions, and the glTF library's options) stands for
+// in this build on this machine: the value itself (at most 1024), the machine's cores for 0
+// (1 when the standard library cannot tell), and always 1 in a build without threads.
+int resolveThreads(int requested);
+
 struct LevelInfo {
   uint32_t vertices = 0;           // vertices of the mesh at this level (what decode gives)
   uint32_t triangles = 0;          // triangles of the mesh at this level
@@ -166,8 +181,9 @@ struct DecodedMesh {
 // boundaries, any genus, non-manifold edges and vertices, degenerate and duplicate triangles.
 // Vertices that no triangle references are dropped. Every attribute travels with its vertex,
 // level by level (with `weld`, one decoded vertex per distinct position and attribute
-// values). Fails on non-finite coordinates, on an index out of range, on an empty triangle
-// list, on options out of range, and on an attribute that is not one value per vertex, has
+// values). Fails on non-finite coordinates, on coordinates so close together that the grid
+// step would be a subnormal float (below 2^-126), on an index out of range, on an empty
+// triangle list, on options out of range, and on an attribute that is not one value per vertex, has
 // an unknown type or quantization, two attributes with one id, or a non-finite value in a
 // quantized attribute. `info`, when given, receives the figures of the stream written.
 Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_t>* out,

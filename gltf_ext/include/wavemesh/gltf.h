@@ -163,8 +163,20 @@ struct EncodeOptions {
   bool fallback = false;
   // Draco only: compression level 0..10 (speed = 10 - level).
   int draco_level = 7;
+  // Wavemesh only: a primitive that comes in with KHR_draco_mesh_compression keeps its Draco
+  // stream, exactly as it came, when its Wavemesh stream would be no smaller (a warning
+  // PRIMITIVE_NOT_COMPRESSED says so, report action "kept"): a Draco asset never grows. Such
+  // a primitive is not progressive. False re-encodes every primitive.
+  bool keep_smaller_draco = true;
+  // Threads, the caller's included: 0 (the default) is the machine's cores
+  // (std::thread::hardware_concurrency), 1 only the caller's thread. The primitives are
+  // compressed side by side, each by one thread while there are at least as many
+  // primitives as threads (else each gets a share of the threads: wavemesh::EncodeOptions::threads).
+  // The asset written is byte for byte the same whatever the count.
+  int threads = 0;
   // Called now and then with the fraction done (0..1) of the triangle primitives, each
-  // weighted by its index (or, without indices, vertex) count; may be empty.
+  // weighted by its index (or, without indices, vertex) count; may be empty. With several
+  // threads it is called from any of them, but never by two at once.
   std::function<void(double)> progress;
 };
 
@@ -173,7 +185,8 @@ struct PrimitiveReport {
   int mesh = 0;
   int primitive = 0;
   // "wavemesh", "draco", "same as /meshes/M/primitives/P" (identical accessors, one stream),
-  // "points", "lines" (passed through), or "uncompressed" (see the warnings).
+  // "points", "lines" (passed through), "kept" (its input Draco stream, smaller:
+  // EncodeOptions::keep_smaller_draco), or "uncompressed" (see the warnings).
   std::string action;
   uint32_t vertices = 0;   // vertices of the compressed mesh (referenced vertices only)
   uint32_t triangles = 0;
@@ -188,7 +201,8 @@ struct Report {
 
 // Compresses every triangle primitive (modes 4, 5 and 6; strips and fans become lists) of
 // `asset` in place. Primitives already compressed (EXT_wavemesh_compression or
-// KHR_draco_mesh_compression) are decoded first and compressed again.
+// KHR_draco_mesh_compression) are decoded first and compressed again (but see
+// EncodeOptions::keep_smaller_draco).
 //
 // Wavemesh: the stream holds the triangles and every vertex attribute (POSITION, NORMAL,
 // TANGENT, TEXCOORD_n, COLOR_n, JOINTS_n, WEIGHTS_n, custom SCALAR/VECn ones) and every
@@ -209,6 +223,9 @@ struct DecodeOptions {
   // Level to decode, 0 being the base mesh; negative: the full (lossless) mesh. A primitive
   // with fewer levels is decoded in full (warning LEVEL_CLAMPED).
   int level = -1;
+  // Threads decoding primitives side by side, the caller's included: 0 (the default) is the
+  // machine's cores, 1 only the caller's thread. The asset is the same whatever the count.
+  int threads = 0;
 };
 
 // Expands every EXT_wavemesh_compression and KHR_draco_mesh_compression primitive into plain
@@ -249,7 +266,7 @@ struct CodecFigures {
   bool ok = false;
   std::string error;
   uint64_t bytes = 0;      // mesh bytes (see below)
-  double decode_ms = 0;    // median over repeated full decodes of the stream(s), one thread
+  double decode_ms = 0;    // median CPU time of this thread over repeated full decodes of the stream(s)
   bool compressed = false; // the codec compressed it (Draco leaves morph targets alone)
 };
 
