@@ -8,6 +8,7 @@ add_library(wavemesh
   src/simplifier.cpp
   src/geometry_coder.cpp
   src/base_mesh_coder.cpp
+  src/base_traversal.cpp
   src/side_data.cpp
   src/stream_header.cpp
   src/crc32c.cpp

@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <set>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "../codec/src/base_mesh_coder.h"
+#include "../codec/src/base_traversal.h"
 #include "../codec/src/entropy.h"
 #include "../codec/src/side_data.h"
 #include "mesh_generators.h"
@@ -127,6 +130,84 @@ TEST(SideCoding, SideTrianglesOfEveryPatternRoundTrip) {
     // Fewer side triangles allowed than coded: refused.
     EXPECT_FALSE(wavemesh::decodeSideData(payload.data(), payload.size(), used, 399, 12, &decoded));
   }
+}
+
+// The triangle of `t` starting at its smallest id, orientation kept.
+std::array<uint32_t, 3> canonical(const uint32_t* t) {
+  const int k = t[0] <= t[1] && t[0] <= t[2] ? 0 : t[1] <= t[2] ? 1 : 2;
+  return {t[k], t[(k + 1) % 3], t[(k + 2) % 3]};
+}
+
+TEST(BaseTraversal, SameOrientedTrianglesEachReachedByAnEdge) {
+  wavemesh::Mesh several = wavemesh_test::severalComponents();
+  wavemesh_test::appendMesh(&several, wavemesh_test::openGrid(9, 7), 3.0);
+  const std::vector<wavemesh::Mesh> meshes = {wavemesh_test::randomIrregular(3000, 3), wavemesh_test::openGrid(25, 12),
+                                              several, wavemesh_test::torusWithHole(12, 16, 3, 4)};
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    SCOPED_TRACE("mesh " + std::to_string(i));
+    const std::vector<uint32_t>& in = meshes[i].indices;
+    const std::vector<uint32_t> out = wavemesh::baseTraversalOrder(in, meshes[i].vertexCount());
+    ASSERT_EQ(out.size(), in.size());
+    std::multiset<std::array<uint32_t, 3>> a, b;
+    for (size_t f = 0; f < in.size(); f += 3) a.insert(canonical(&in[f])), b.insert(canonical(&out[f]));
+    EXPECT_EQ(a, b);
+    // A triangle whose first edge is not a reversed edge of an earlier one starts a component:
+    // then none of its edges is (components are walked whole, one after the other).
+    std::set<std::pair<uint32_t, uint32_t>> seen;
+    size_t starts = 0;
+    for (size_t f = 0; f < out.size(); f += 3) {
+      const uint32_t* t = &out[f];
+      if (!seen.count({t[1], t[0]})) {
+        ++starts;
+        for (int k = 0; k < 3; ++k) EXPECT_FALSE(seen.count({t[(k + 1) % 3], t[k]})) << "triangle " << f / 3;
+      }
+      for (int k = 0; k < 3; ++k) seen.insert({t[k], t[(k + 1) % 3]});
+    }
+    // As many starts as components (these meshes' components share no vertex).
+    std::vector<uint32_t> root(meshes[i].vertexCount());
+    for (uint32_t v = 0; v < root.size(); ++v) root[v] = v;
+    auto find = [&](uint32_t v) {
+      while (root[v] != v) v = root[v] = root[root[v]];
+      return v;
+    };
+    for (size_t f = 0; f < in.size(); f += 3)
+      for (int k = 1; k < 3; ++k) root[find(in[f + k])] = find(in[f]);
+    std::set<uint32_t> components;
+    for (uint32_t v : in) components.insert(find(v));
+    EXPECT_EQ(starts, components.size());
+  }
+  // Not an oriented manifold (an edge used twice in one direction): returned as it came.
+  const std::vector<uint32_t> broken = {0, 1, 2, 0, 1, 3};
+  EXPECT_EQ(wavemesh::baseTraversalOrder(broken, 4), broken);
+}
+
+// What the walk is for: on a large base its order codes in far fewer bytes than the
+// triangles' spatial order (Morton order of a random irregular mesh's faces, as the encoder
+// has them before any level is built).
+TEST(BaseTraversal, CodesSmallerThanSpatialOrder) {
+  const wavemesh::Mesh mesh = wavemesh_test::randomIrregular(4000, 9);
+  std::vector<uint32_t> tris;
+  std::vector<int32_t> positions;
+  numberByFirstAppearance(mesh, 12, &tris, &positions);
+  // Faces sorted by their first corner's position along a diagonal: an order with locality
+  // but no adjacency, like the finest level's Morton order.
+  std::vector<size_t> order(tris.size() / 3);
+  for (size_t f = 0; f < order.size(); ++f) order[f] = f;
+  auto key = [&](size_t f) { const int32_t* p = &positions[3 * size_t{tris[3 * f]}]; return p[0] + p[1] + p[2]; };
+  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return key(x) < key(y); });
+  std::vector<uint32_t> spatial;
+  for (size_t f : order) spatial.insert(spatial.end(), {tris[3 * f], tris[3 * f + 1], tris[3 * f + 2]});
+  auto codedBytes = [&](std::vector<uint32_t> t) {
+    // Renumbered by first appearance, as the encoder does before coding.
+    std::vector<int64_t> id(positions.size() / 3, -1);
+    int64_t next = 0;
+    for (uint32_t& v : t) v = static_cast<uint32_t>(id[v] < 0 ? (id[v] = next++) : id[v]);
+    return wavemesh::encodeBaseConnectivity(t).size();
+  };
+  const size_t walked = codedBytes(wavemesh::baseTraversalOrder(spatial, static_cast<uint32_t>(positions.size() / 3)));
+  const size_t unwalked = codedBytes(spatial);
+  std::printf("base connectivity of %zu triangles: %zu bytes walked, %zu in spatial order\n", order.size(), walked, unwalked);
+  EXPECT_LT(2 * walked, unwalked);
 }
 
 }  // namespace

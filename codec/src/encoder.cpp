@@ -11,6 +11,7 @@
 
 #include "attribute_values.h"
 #include "base_mesh_coder.h"
+#include "base_traversal.h"
 #include "byte_io.h"
 #include "crc32c.h"
 #include "entropy.h"
@@ -267,7 +268,7 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
   const int bits = options.position_bits;
   const bool midpointOnly = options.prediction == EncodeOptions::Prediction::kMidpointOnly;
   w->decToGlobal.clear();
-  std::vector<uint32_t> current = base;
+  std::vector<uint32_t> current = baseTraversalOrder(base, globalCount);
   w->decToGlobal = compact(&current, scratch);
   w->baseTriangles = current;
   w->entries.push_back({0, static_cast<uint32_t>(w->decToGlobal.size()), static_cast<uint32_t>(current.size() / 3)});
