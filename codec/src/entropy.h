@@ -208,9 +208,22 @@ class BitCost {
   void encodeRaw(int) { total += 256; }
   uint64_t total = 0;
 
- private:
   static const uint16_t* table();  // -256 log2(p / 1024) for p in 1/1024
+
+ private:
   const uint16_t* costs_ = table();  // looked up once, not per decision
+};
+
+// The same estimate with the models as they stand, none of them updated: what one symbol
+// would cost now, for choosing among alternatives symbol by symbol (no copies needed).
+class FrozenCost {
+ public:
+  void encode(const BitModel& m, int bit) { total += costs_[(bit ? 65536 - m.p0 : m.p0) >> 6]; }
+  void encodeRaw(int) { total += 256; }
+  uint64_t total = 0;
+
+ private:
+  const uint16_t* costs_ = BitCost::table();
 };
 
 template <class Coder>

@@ -234,12 +234,6 @@ BitModel* candidateModels(WedgeModels& m, int attribute, uint32_t j) {
   return &m.candidate[(2 * static_cast<size_t>(attribute) + (j > 0)) * WedgeModels::kCandidateModels];
 }
 
-uint64_t residualCost(int32_t r) {
-  if (r == 0) return 1;
-  const uint32_t mag = r < 0 ? static_cast<uint32_t>(-static_cast<int64_t>(r)) : static_cast<uint32_t>(r);
-  return 2 + 2 * static_cast<uint64_t>(bitLength(mag));
-}
-
 void startVertex(WedgeTable* t, uint32_t v) {
   if (t->first.size() <= v) t->first.resize(v + 1, 0), t->count.resize(v + 1, 0);
   t->first[v] = t->wedges();
@@ -426,11 +420,15 @@ void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannel
       int best = 0;
       uint64_t bestCost = UINT64_MAX;
       int32_t pred[4];
+      // The candidate whose index and residuals cost least with the models as they are.
       for (int c = 0; c < nc; ++c) {
+        FrozenCost cost;
+        codeIndex(cost, candidateModels(m, static_cast<int>(a), j), c, nc);
+        if (cost.total >= bestCost) continue;  // its index alone costs more than the best
         predict(*t, vc, g, ac.layouts[a], cands[c], f, pred);
-        uint64_t cost = static_cast<uint64_t>(c);
-        for (int i = 0; i < k; ++i) cost += residualCost(wrapSub(value[f + i], pred[i]));
-        if (cost < bestCost) bestCost = cost, best = c;
+        for (int i = 0; i < k && cost.total < bestCost; ++i)
+          m.residual[kKinds * static_cast<size_t>(f + i) + cands[c].kind].binarise(cost, wrapSub(value[f + i], pred[i]));
+        if (cost.total < bestCost) bestCost = cost.total, best = c;
       }
       codeIndex(rc, candidateModels(m, static_cast<int>(a), j), best, nc);
       predict(*t, vc, g, ac.layouts[a], cands[best], f, pred);
