@@ -3,10 +3,12 @@
 // memory; files go to temporary folders only.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,41 @@ std::string code(const gltf::Status& s) { return s.error.code; }
 
 gltf::Status parseText(const std::string& text, gltf::Asset* asset, const std::string& dir = "") {
   return gltf::parseAsset(reinterpret_cast<const uint8_t*>(text.data()), text.size(), dir, asset);
+}
+
+// libdraco 1.5.5's encoder reads out of bounds on a NaN or infinite float, or on a range that
+// overflows a float (a finding of fuzz_gltf_encode): with --codec draco such a primitive is
+// left as it came, with a warning naming the attribute, and nothing crashes. (POSITION is
+// checked before any codec sees it; a colour is not.)
+TEST(GltfErrors, DracoIsNotGivenWhatItCannotQuantize) {
+  for (int kase = 0; kase < 3; ++kase) {
+    SCOPED_TRACE("case " + std::to_string(kase));
+    gltf::Asset a = tetrahedron();
+    std::vector<float> colour(12, 0.5f);
+    if (kase == 0) colour[4] = std::nanf("");
+    if (kase == 1) colour[4] = -std::numeric_limits<float>::infinity();
+    if (kase == 2) colour[0] = -3e38f, colour[3] = 3e38f;  // a range of 6e38
+    std::vector<uint8_t>& buffer = a.buffers[0];
+    const size_t offset = buffer.size();
+    buffer.resize(offset + 48);
+    std::memcpy(buffer.data() + offset, colour.data(), 48);
+    a.json["buffers"][0]["byteLength"] = buffer.size();
+    a.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", 48}});
+    a.json["accessors"].push_back({{"bufferView", a.json["bufferViews"].size() - 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}});
+    a.json["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = a.json["accessors"].size() - 1;
+    gltf::EncodeOptions o;
+    o.codec = gltf::Codec::kDraco;
+    gltf::Report report;
+    ASSERT_TRUE(gltf::encodeAsset(&a, o, &report).ok());
+    ASSERT_EQ(report.primitives.size(), 1u);
+    EXPECT_EQ(report.primitives[0].action, "uncompressed");
+    bool warned = false;
+    for (const gltf::Issue& w : report.warnings)
+      warned = warned || (w.code == "PRIMITIVE_NOT_COMPRESSED" && w.message.find("COLOR_0") != std::string::npos &&
+                          w.message.find("Draco cannot") != std::string::npos);
+    EXPECT_TRUE(warned) << (report.warnings.empty() ? std::string("no warning") : report.warnings[0].text());
+    EXPECT_FALSE(a.json["meshes"][0]["primitives"][0].contains("extensions"));
+  }
 }
 
 TEST(GltfErrors, BrokenJson) {

@@ -1,6 +1,8 @@
 #include "draco_bridge.h"
 
+#include <cmath>
 #include <cstring>
+#include <string>
 #include <memory>
 
 #include "draco/compression/decode.h"
@@ -66,6 +68,33 @@ draco::GeometryAttribute::Type dracoSemantic(const std::string& semantic) {
   return draco::GeometryAttribute::GENERIC;
 }
 
+// Draco quantizes float attributes in float arithmetic, and libdraco 1.5.5's encoder reads out
+// of bounds on a NaN or infinite value, or on a range that overflows a float (found by fuzzing
+// the glTF encoder). Such an attribute is refused before Draco sees it: the primitive then
+// stays as it came, with the caller's warning.
+bool dracoCanTake(const DracoInput& a, size_t points, bool quantized, std::string* why) {
+  if (a.format.component_type != 5126) return true;  // FLOAT; integers are taken as they are
+  const int n = a.format.components;
+  std::vector<float> lo(static_cast<size_t>(n), 0.0f), hi(static_cast<size_t>(n), 0.0f);
+  for (size_t p = 0; p < points; ++p)
+    for (int c = 0; c < n; ++c) {
+      float x;
+      std::memcpy(&x, a.dense->data() + p * a.format.element_size + 4 * static_cast<size_t>(c), 4);
+      if (!std::isfinite(x)) {
+        *why = "attribute " + a.semantic + ", vertex " + std::to_string(p) + ": a value that is not finite, which Draco cannot encode";
+        return false;
+      }
+      if (p == 0 || x < lo[c]) lo[c] = x;
+      if (p == 0 || x > hi[c]) hi[c] = x;
+    }
+  for (int c = 0; c < n && quantized; ++c)
+    if (!std::isfinite(hi[c] - lo[c])) {
+      *why = "attribute " + a.semantic + ": values spanning more than a float holds, which Draco cannot quantize";
+      return false;
+    }
+  return true;
+}
+
 }  // namespace
 
 bool dracoDecode(const uint8_t* data, size_t size, std::vector<DracoOutput>* attributes, size_t* points,
@@ -127,6 +156,11 @@ bool dracoDecodeOnly(const uint8_t* data, size_t size, std::string* why) {
 bool dracoEncode(size_t points, const std::vector<uint32_t>& triangles, const std::vector<DracoInput>& attributes,
                  const DracoBits& bits, int level, std::vector<uint8_t>* out, std::vector<uint32_t>* unique_ids,
                  std::string* why) {
+  const std::pair<draco::GeometryAttribute::Type, int> kinds[] = {{draco::GeometryAttribute::POSITION, bits.position},
+                                                                  {draco::GeometryAttribute::NORMAL, bits.normal},
+                                                                  {draco::GeometryAttribute::TEX_COORD, bits.texcoord},
+                                                                  {draco::GeometryAttribute::COLOR, bits.color},
+                                                                  {draco::GeometryAttribute::GENERIC, bits.generic}};
   draco::Mesh mesh;
   mesh.set_num_points(static_cast<uint32_t>(points));
   unique_ids->clear();
@@ -135,6 +169,9 @@ bool dracoEncode(size_t points, const std::vector<uint32_t>& triangles, const st
       *why = "Draco cannot store matrix attribute " + a.semantic;
       return false;
     }
+    bool quantized = false;
+    for (const auto& [kind, b] : kinds) quantized = quantized || (kind == dracoSemantic(a.semantic) && b > 0);
+    if (!dracoCanTake(a, points, quantized, why)) return false;
     draco::GeometryAttribute ga;
     ga.Init(dracoSemantic(a.semantic), nullptr, static_cast<int8_t>(a.format.components),
             dracoType(a.format.component_type), a.format.normalized, static_cast<int64_t>(a.format.element_size), 0);
@@ -159,11 +196,6 @@ bool dracoEncode(size_t points, const std::vector<uint32_t>& triangles, const st
   }
   mesh.DeduplicatePointIds();
   draco::Encoder encoder;
-  const std::pair<draco::GeometryAttribute::Type, int> kinds[] = {{draco::GeometryAttribute::POSITION, bits.position},
-                                                                  {draco::GeometryAttribute::NORMAL, bits.normal},
-                                                                  {draco::GeometryAttribute::TEX_COORD, bits.texcoord},
-                                                                  {draco::GeometryAttribute::COLOR, bits.color},
-                                                                  {draco::GeometryAttribute::GENERIC, bits.generic}};
   for (const auto& [kind, b] : kinds)
     if (b > 0) encoder.SetAttributeQuantization(kind, b);
   encoder.SetSpeedOptions(10 - level, 10 - level);
