@@ -3,6 +3,7 @@
 // memory; files go to temporary folders only.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "corpus_location.h"
 #include "gltf_test_util.h"
 #include "wavemesh/gltf.h"
 
@@ -185,6 +187,117 @@ TEST(GltfErrors, CorruptStream) {
     b.buffers[0][offset + i] ^= 0x21;
     EXPECT_EQ(code(gltf::decodeAsset(&b)), "STREAM_INVALID") << "byte " << i;
   }
+}
+
+// A KHR_draco_mesh_compression stream's header is read before libdraco sees it: counts that
+// disagree with the primitive's accessors, or that no bytes could hold, are refused by name
+// and at once. `stream` points at the stream's first byte in buffer 0.
+struct DracoAsset {
+  gltf::Asset asset;
+  size_t stream = 0, bytes = 0;
+};
+
+DracoAsset dracoTetrahedron() {
+  DracoAsset d;
+  d.asset = tetrahedron();
+  gltf::EncodeOptions o;
+  o.codec = gltf::Codec::kDraco;
+  o.keep_smaller_draco = false;
+  EXPECT_TRUE(gltf::encodeAsset(&d.asset, o).ok());
+  const Json& e = d.asset.json["meshes"][0]["primitives"][0]["extensions"][gltf::kDracoExtensionName];
+  const Json& view = d.asset.json["bufferViews"][e["bufferView"].get<size_t>()];
+  d.stream = view.value("byteOffset", size_t{0});
+  d.bytes = view["byteLength"].get<size_t>();
+  return d;
+}
+
+// Decodes, expecting STREAM_INVALID with `words` in the message, quickly.
+void expectRefused(gltf::Asset a, const std::string& words) {
+  const auto start = std::chrono::steady_clock::now();
+  const gltf::Status s = gltf::decodeAsset(&a);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(code(s), "STREAM_INVALID") << s.error.text();
+  EXPECT_EQ(s.error.pointer, "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression");
+  EXPECT_NE(s.error.message.find(words), std::string::npos) << s.error.text();
+  EXPECT_LT(seconds, 2.0);
+}
+
+TEST(GltfErrors, DracoHeaderCountsAgainstTheAccessors) {
+  DracoAsset d = dracoTetrahedron();
+  std::vector<uint8_t>& buffer = d.asset.buffers[0];
+  ASSERT_GE(d.bytes, 20u);
+  ASSERT_EQ(std::memcmp(&buffer[d.stream], "DRACO", 5), 0);
+  ASSERT_EQ(buffer[d.stream + 8], 1);  // edgebreaker: traversal type, then the vertex and face counts
+  {
+    gltf::Asset ok = d.asset;
+    ASSERT_TRUE(gltf::decodeAsset(&ok).ok());
+  }
+  const size_t vertices = d.stream + 12;
+  ASSERT_LT(buffer[vertices], 0x7F);  // a one-byte varint
+  {
+    gltf::Asset a = d.asset;  // one connectivity vertex more than the accessors' elements
+    const size_t position = a.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<size_t>();
+    a.buffers[0][vertices] = static_cast<uint8_t>(a.json["accessors"][position]["count"].get<int>() + 1);
+    expectRefused(a, "the attribute accessors");
+  }
+  {
+    gltf::Asset a = d.asset;  // the index accessor disagrees with the faces
+    const size_t indices = a.json["meshes"][0]["primitives"][0]["indices"].get<size_t>();
+    a.json["accessors"][indices]["count"] = 9;
+    expectRefused(a, "index accessor 9 indices");
+  }
+  {
+    gltf::Asset a = d.asset;  // 2^28 - 1 vertices and faces in a few dozen bytes
+    std::vector<uint8_t> stream(buffer.begin() + static_cast<std::ptrdiff_t>(d.stream),
+                                buffer.begin() + static_cast<std::ptrdiff_t>(d.stream + d.bytes));
+    const uint8_t huge[] = {0xFF, 0xFF, 0xFF, 0x7F};
+    stream.erase(stream.begin() + 12, stream.begin() + 14);  // the two one-byte counts
+    stream.insert(stream.begin() + 12, std::begin(huge), std::end(huge));
+    stream.insert(stream.begin() + 16, std::begin(huge), std::end(huge));
+    stream[21] = 0xFF, stream[22] = 0xFF, stream[23] = 0xFF, stream[24] = 0x7F;  // symbols: the same
+    std::copy(stream.begin(), stream.begin() + 25, a.buffers[0].begin() + static_cast<std::ptrdiff_t>(d.stream));
+    expectRefused(a, "more than the bytes can hold");
+  }
+  {
+    gltf::Asset a = d.asset;
+    a.buffers[0][d.stream + 6] = 1;  // version 2.1
+    expectRefused(a, "version 2.1 is not supported");
+    gltf::Asset b = d.asset;
+    b.buffers[0][d.stream + 7] = 0;  // a point cloud
+    expectRefused(b, "point cloud");
+    gltf::Asset c = d.asset;
+    c.buffers[0][d.stream] = 'd';
+    expectRefused(c, "DRACO magic");
+  }
+  // Every truncation of the header: refused, never a crash.
+  for (size_t cut = 1; cut < 24; ++cut) {  // (a bufferView of 0 bytes is refused before)
+    gltf::Asset a = d.asset;
+    const size_t view = a.json["meshes"][0]["primitives"][0]["extensions"][gltf::kDracoExtensionName]["bufferView"].get<size_t>();
+    a.json["bufferViews"][view]["byteLength"] = cut;
+    EXPECT_EQ(code(gltf::decodeAsset(&a)), "STREAM_INVALID") << cut;
+  }
+}
+
+// The corpus's sequential-connectivity stream (Box_Draco.glb: num_faces, num_points as
+// varints after the header) claiming more points than its accessors.
+TEST(GltfErrors, DracoSequentialPointsAgainstTheAccessors) {
+  const std::string path = wavemesh_test::corpusDir() + "/gltf/Box/Box_Draco.glb";
+  if (!fs::exists(path)) {
+    if (wavemesh_test::corpusRequired()) FAIL() << "corpus asset not found: " << path;
+    GTEST_SKIP() << "corpus asset not found: " << path << " (set WAVEMESH_CORPUS to the corpus folder); skipped";
+  }
+  gltf::Asset a;
+  ASSERT_TRUE(gltf::readAsset(path, &a).ok());
+  const Json& e = a.json["meshes"][0]["primitives"][0]["extensions"][gltf::kDracoExtensionName];
+  const size_t offset = a.json["bufferViews"][e["bufferView"].get<size_t>()].value("byteOffset", size_t{0});
+  ASSERT_EQ(a.buffers[0][offset + 8], 0);  // sequential
+  ASSERT_EQ(a.buffers[0][offset + 12], 24);
+  {
+    gltf::Asset ok = a;
+    ASSERT_TRUE(gltf::decodeAsset(&ok).ok());
+  }
+  a.buffers[0][offset + 12] = 100;
+  expectRefused(a, "100 points (12 faces), the attribute accessors 24 elements");
 }
 
 TEST(GltfErrors, LevelBeyondTheStream) {

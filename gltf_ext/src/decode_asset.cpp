@@ -40,6 +40,7 @@ struct Job {
   // Draco
   std::vector<std::string> semantics;
   std::vector<DracoOutput> outputs;
+  DracoExpected expected;  // the accessors' counts, checked against the stream's
   size_t points = 0;
   std::vector<uint32_t> faces;
 };
@@ -288,13 +289,26 @@ class Decoder {
       job->outputs.push_back({static_cast<uint32_t>(id.get<int64_t>()),
                               elementFormat(ws_.json()["accessors"][a], pointerOf("accessors", a)), {}});
     }
+    // The counts the stream must decode to (the extension's spec: the accessors' counts), so
+    // that a stream claiming other counts is refused from its header, before libdraco
+    // allocates for them.
+    if (p["attributes"].contains("POSITION")) {
+      const uint64_t points = integerOr(ws_.json()["accessors"][positionAccessor(ref)], "count", 0);
+      checkVertexCounts(ws_.json(), p, points, ref.pointer);
+      job->expected.points = static_cast<int64_t>(std::min<uint64_t>(points, INT64_MAX));
+    }
+    if (p.contains("indices")) {
+      const size_t indices = static_cast<size_t>(optionalIndex(p, "indices", arrayOrEmpty(ws_.json(), "accessors").size(),
+                                                               ref.pointer, "PRIMITIVE_INVALID"));
+      job->expected.indices = static_cast<int64_t>(std::min<uint64_t>(integerOr(ws_.json()["accessors"][indices], "count", 0), INT64_MAX));
+    }
     job->stream = &ws_.viewBytes(view);
   }
 
   // Draco, step 2 (on any thread).
   static void decodeDraco(Job* job) {
     std::string why;
-    if (!dracoDecode(job->stream->data(), job->stream->size(), &job->outputs, &job->points, &job->faces, &why))
+    if (!dracoDecode(job->stream->data(), job->stream->size(), &job->outputs, &job->points, &job->faces, &why, job->expected))
       fail("STREAM_INVALID", job->pointer, why);
   }
 

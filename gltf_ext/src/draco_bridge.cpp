@@ -5,7 +5,10 @@
 
 #include "draco/compression/decode.h"
 #include "draco/compression/encode.h"
+#include "draco/core/varint_decoding.h"
 #include "draco/mesh/mesh.h"
+#include "draco/metadata/geometry_metadata.h"
+#include "draco/metadata/metadata_decoder.h"
 
 namespace wavemesh {
 namespace gltf {
@@ -66,10 +69,123 @@ draco::GeometryAttribute::Type dracoSemantic(const std::string& semantic) {
   return draco::GeometryAttribute::GENERIC;
 }
 
+// The most faces (or points) a stream may claim per byte of it. Draco codes a regular mesh in
+// well under a bit per face (a flat 400 x 400 grid: 318,402 faces in 12,808 bytes, 25 per
+// byte), so the bound is far above any real stream and only stops counts that no bytes could
+// hold, before libdraco allocates for them (about 40 bytes per face for its corner table).
+constexpr uint64_t kMaxCountPerByte = 1024;
+
 }  // namespace
 
+// Field by field as the Draco bitstream specification (version 2.2) lays them out and as
+// libdraco 1.5.5 reads them (draco/compression/config/compression_shared.h: DracoHeader).
+// Older bitstreams (1.x to 2.1, written by Draco before 1.3) put their counts elsewhere and
+// are refused by name rather than read by guess; libdraco refuses newer ones itself.
+bool dracoCheckHeader(const uint8_t* data, size_t size, const DracoExpected& expected, std::string* why) {
+  if (size < 11 || std::memcmp(data, "DRACO", 5) != 0) {
+    *why = "not a Draco stream: it does not start with the DRACO magic and an 11-byte header";
+    return false;
+  }
+  const int major = data[5], minor = data[6];
+  const int type = data[7], method = data[8];
+  const unsigned flags = data[9] | static_cast<unsigned>(data[10]) << 8;
+  if (major != 2 || minor != 2) {
+    *why = "Draco bitstream version " + std::to_string(major) + "." + std::to_string(minor) +
+           " is not supported (only 2.2, the version written since Draco 1.3)";
+    return false;
+  }
+  if (type != draco::TRIANGULAR_MESH) {
+    *why = type == draco::POINT_CLOUD ? "the Draco stream is a point cloud, not a triangle mesh"
+                                      : "the Draco stream has unknown encoder type " + std::to_string(type);
+    return false;
+  }
+  if (method != draco::MESH_SEQUENTIAL_ENCODING && method != draco::MESH_EDGEBREAKER_ENCODING) {
+    *why = "the Draco stream has unknown mesh encoding method " + std::to_string(method);
+    return false;
+  }
+  if ((flags & ~static_cast<unsigned>(METADATA_FLAG_MASK)) != 0) {
+    *why = "the Draco header has unknown flags " + std::to_string(flags);
+    return false;
+  }
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(data), size, DRACO_BITSTREAM_VERSION(major, minor));
+  buffer.Advance(11);
+  if (flags & METADATA_FLAG_MASK) {
+    // Skipped with libdraco's own reader: its entries are bounded by the bytes they take.
+    draco::MetadataDecoder metadata;
+    draco::GeometryMetadata skipped;
+    if (!metadata.DecodeGeometryMetadata(&buffer, &skipped)) {
+      *why = "the Draco stream's metadata is truncated or malformed";
+      return false;
+    }
+  }
+  uint32_t points = 0, faces = 0;
+  const char* pointsName = "points";
+  if (method == draco::MESH_SEQUENTIAL_ENCODING) {
+    // num_faces, num_points (varints), connectivity_method (0 compressed, 1 uncompressed).
+    uint8_t connectivity = 0;
+    if (!draco::DecodeVarint(&faces, &buffer) || !draco::DecodeVarint(&points, &buffer) || !buffer.Decode(&connectivity)) {
+      *why = "the Draco stream ends inside its connectivity header";
+      return false;
+    }
+    if (connectivity > 1) {
+      *why = "the Draco stream has unknown sequential connectivity method " + std::to_string(connectivity);
+      return false;
+    }
+  } else {
+    // edgebreaker_traversal_type, num_encoded_vertices, num_faces, num_attribute_data,
+    // num_encoded_symbols, num_encoded_split_symbols; the relations between them are the
+    // ones libdraco requires (MeshEdgebreakerDecoderImpl::DecodeConnectivity).
+    pointsName = "connectivity vertices";
+    uint8_t traversal = 0, attributeData = 0;
+    uint32_t symbols = 0, splits = 0;
+    if (!buffer.Decode(&traversal) || !draco::DecodeVarint(&points, &buffer) || !draco::DecodeVarint(&faces, &buffer) ||
+        !buffer.Decode(&attributeData) || !draco::DecodeVarint(&symbols, &buffer) || !draco::DecodeVarint(&splits, &buffer)) {
+      *why = "the Draco stream ends inside its connectivity header";
+      return false;
+    }
+    if (traversal > 2) {
+      *why = "the Draco stream has unknown edgebreaker traversal type " + std::to_string(traversal);
+      return false;
+    }
+    if (points > 3 * static_cast<uint64_t>(faces) || symbols > faces ||
+        faces > static_cast<uint64_t>(symbols) + symbols / 3 || splits > symbols) {
+      *why = "the Draco connectivity header is inconsistent (" + std::to_string(points) + " vertices, " +
+             std::to_string(faces) + " faces, " + std::to_string(symbols) + " symbols, " + std::to_string(splits) +
+             " split symbols)";
+      return false;
+    }
+  }
+  const uint64_t bound = kMaxCountPerByte * size;
+  if (faces > bound || points > bound || faces > 0xFFFFFFFFu / 3) {
+    *why = "the Draco stream claims " + std::to_string(faces) + " faces and " + std::to_string(points) + " " + pointsName +
+           " in " + std::to_string(size) + " bytes, more than the bytes can hold";
+    return false;
+  }
+  if (expected.indices >= 0 && static_cast<uint64_t>(expected.indices) != 3 * static_cast<uint64_t>(faces)) {
+    *why = "the Draco stream has " + std::to_string(faces) + " faces, the index accessor " +
+           std::to_string(expected.indices) + " indices (3 per face expected)";
+    return false;
+  }
+  if (expected.points >= 0) {
+    // Sequential streams store the point count itself; edgebreaker ones the connectivity
+    // vertices, each of which becomes at least one point (more at attribute seams), and
+    // every point is some face corner.
+    const uint64_t want = static_cast<uint64_t>(expected.points);
+    const bool fits = method == draco::MESH_SEQUENTIAL_ENCODING ? want == points
+                                                                : want >= points && want <= 3 * static_cast<uint64_t>(faces);
+    if (!fits) {
+      *why = "the Draco stream has " + std::to_string(points) + " " + pointsName + " (" + std::to_string(faces) +
+             " faces), the attribute accessors " + std::to_string(expected.points) + " elements";
+      return false;
+    }
+  }
+  return true;
+}
+
 bool dracoDecode(const uint8_t* data, size_t size, std::vector<DracoOutput>* attributes, size_t* points,
-                 std::vector<uint32_t>* triangles, std::string* why) {
+                 std::vector<uint32_t>* triangles, std::string* why, const DracoExpected& expected) {
+  if (!dracoCheckHeader(data, size, expected, why)) return false;
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data), size);
   auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
@@ -84,6 +200,14 @@ bool dracoDecode(const uint8_t* data, size_t size, std::vector<DracoOutput>* att
     return false;
   }
   const draco::Mesh& mesh = *decoded.value();
+  // The header's counts matched; libdraco's own count of points (seams) must match too.
+  if ((expected.points >= 0 && mesh.num_points() != static_cast<uint64_t>(expected.points)) ||
+      (expected.indices >= 0 && 3 * static_cast<uint64_t>(mesh.num_faces()) != static_cast<uint64_t>(expected.indices))) {
+    *why = "the Draco stream decodes to " + std::to_string(mesh.num_points()) + " points and " +
+           std::to_string(mesh.num_faces()) + " faces, the accessors have " + std::to_string(expected.points) +
+           " elements and " + std::to_string(expected.indices) + " indices";
+    return false;
+  }
   *points = mesh.num_points();
   triangles->resize(3 * static_cast<size_t>(mesh.num_faces()));
   for (draco::FaceIndex f(0); f < mesh.num_faces(); ++f) {
@@ -113,6 +237,7 @@ bool dracoDecode(const uint8_t* data, size_t size, std::vector<DracoOutput>* att
 }
 
 bool dracoDecodeOnly(const uint8_t* data, size_t size, std::string* why) {
+  if (!dracoCheckHeader(data, size, DracoExpected(), why)) return false;
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data), size);
   draco::Decoder decoder;

@@ -21,9 +21,27 @@ struct DracoOutput {
   std::vector<uint8_t> dense;
 };
 
-// Decodes a Draco mesh stream: its points, triangles (point ids) and the attributes asked for.
+// What a primitive's accessors say its stream decodes to (KHR_draco_mesh_compression: the
+// decoded point count is the attribute accessors' count, and the index accessor's count is 3
+// x the faces); -1: not known (a stream the caller has just written, a primitive without
+// indices).
+struct DracoExpected {
+  int64_t points = -1;
+  int64_t indices = -1;
+};
+
+// Reads the header and the connectivity counts of a Draco mesh stream, before libdraco sees
+// it: the "DRACO" magic, bitstream version 2.2, a triangle mesh, sequential or edgebreaker
+// encoding, the metadata it may carry, then the counts of points (sequential) or
+// connectivity vertices (edgebreaker) and of faces, checked against `expected` and against
+// the stream's bytes. False with `why` naming the first problem.
+bool dracoCheckHeader(const uint8_t* data, size_t size, const DracoExpected& expected, std::string* why);
+
+// Decodes a Draco mesh stream: its points, triangles (point ids) and the attributes asked
+// for. The header is checked first (dracoCheckHeader), and the decoded counts against
+// `expected` after.
 bool dracoDecode(const uint8_t* data, size_t size, std::vector<DracoOutput>* attributes, size_t* points,
-                 std::vector<uint32_t>* triangles, std::string* why);
+                 std::vector<uint32_t>* triangles, std::string* why, const DracoExpected& expected = DracoExpected());
 
 // Decodes a stream and drops the result: for timing.
 bool dracoDecodeOnly(const uint8_t* data, size_t size, std::string* why);
