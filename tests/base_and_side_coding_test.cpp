@@ -16,7 +16,10 @@
 #include "../codec/src/base_traversal.h"
 #include "../codec/src/entropy.h"
 #include "../codec/src/side_data.h"
+#include "../codec/src/stream_format.h"
+#include "../codec/src/stream_header.h"
 #include "mesh_generators.h"
+#include "wavemesh/wavemesh.h"
 
 namespace {
 
@@ -208,6 +211,99 @@ TEST(BaseTraversal, CodesSmallerThanSpatialOrder) {
   const size_t unwalked = codedBytes(spatial);
   std::printf("base connectivity of %zu triangles: %zu bytes walked, %zu in spatial order\n", order.size(), walked, unwalked);
   EXPECT_LT(2 * walked, unwalked);
+}
+
+// Where each base vertex first appears, found by brute force: baseCorners, which the base
+// geometry's prediction and the attributes' BaseParents (spec 8.3) both take, must agree.
+TEST(BaseCorners, AreTheFirstTriangleAndTheParallelogramVertex) {
+  const std::vector<wavemesh::Mesh> bases = {wavemesh_test::randomIrregular(500, 21), wavemesh_test::openGrid(7, 5),
+                                             wavemesh_test::severalComponents(), wavemesh_test::triangleSoup(20, 4)};
+  for (size_t i = 0; i < bases.size(); ++i) {
+    SCOPED_TRACE("base " + std::to_string(i));
+    std::vector<uint32_t> tris;
+    std::vector<int32_t> positions;
+    numberByFirstAppearance(bases[i], 12, &tris, &positions);
+    const uint32_t vertices = static_cast<uint32_t>(positions.size() / 3);
+    const std::vector<wavemesh::BaseCorners> corners = wavemesh::baseCorners(tris, vertices);
+    ASSERT_EQ(corners.size(), vertices);
+    for (uint32_t v = 0; v < vertices; ++v) {
+      size_t c = 0;
+      while (tris[c] != v) ++c;
+      const size_t t = c - c % 3;
+      const uint32_t a = tris[t + (c + 1) % 3], b = tris[t + (c + 2) % 3];
+      EXPECT_EQ(corners[v].a, a);
+      EXPECT_EQ(corners[v].b, b);
+      EXPECT_EQ(corners[v].knowA, a < v);
+      EXPECT_EQ(corners[v].knowB, b < v);
+      // The first earlier triangle holding the edge a-b, either way round.
+      bool found = false;
+      uint32_t opposite = 0;
+      for (size_t u = 0; u < t && !found && a < v && b < v; u += 3) {
+        for (int k = 0; k < 3 && !found; ++k) {
+          const uint32_t x = tris[u + k], y = tris[u + (k + 1) % 3];
+          if ((x == a && y == b) || (x == b && y == a)) found = true, opposite = tris[u + (k + 2) % 3];
+        }
+      }
+      EXPECT_EQ(corners[v].hasOpposite, found) << "vertex " << v;
+      if (found) {
+        EXPECT_EQ(corners[v].opposite, opposite) << "vertex " << v;
+      }
+    }
+  }
+}
+
+// Stream version 8: the merges in chunk 0 (kind 3), the extra vertices and side triangles in
+// the last chunk only (kind 7), so that a coarse level does not carry them; read here by the
+// framing alone, and the coarse prefix decodes without the last chunk.
+TEST(SideCoding, SideTrianglesTravelInTheLastChunk) {
+  wavemesh::Mesh mesh = wavemesh_test::loopSubdividedIcosahedron(3);
+  const uint32_t n = static_cast<uint32_t>(mesh.vertexCount());
+  // Degenerate triangles (side triangles), one on a vertex of its own (an extra vertex).
+  mesh.indices.insert(mesh.indices.end(), {0, 0, 1, 5, 7, 5, 9, 9, 9});
+  mesh.positions.insert(mesh.positions.end(), {0.25f, 0.5f, 0.125f});
+  mesh.indices.insert(mesh.indices.end(), {n, n, 3});
+  std::vector<uint8_t> stream;
+  wavemesh::EncodeOptions options;
+  options.position_bits = 12;
+  ASSERT_TRUE(wavemesh::encode(mesh, options, &stream).ok());
+  wavemesh::StreamHeader h;
+  size_t offset = 0;
+  ASSERT_TRUE(wavemesh::parseHeader(stream.data(), stream.size(), &h, &offset).ok());
+  ASSERT_GT(h.levels.size(), 2u);
+  const size_t last = h.levels.size() - 1;
+  size_t chunk0End = 0;
+  for (size_t k = 0; k < h.levels.size(); ++k) {
+    std::vector<wavemesh::SubStream> parts;
+    ASSERT_TRUE(wavemesh::splitChunk(stream.data() + offset, h.levels[k].chunkBytes - wavemesh::kCheckBytes, &parts));
+    int kind3 = 0, kind7 = 0;
+    for (const wavemesh::SubStream& p : parts) {
+      wavemesh::SideData side;
+      if (p.kind == wavemesh::kSideData) {
+        ++kind3;
+        ASSERT_TRUE(wavemesh::decodeSideData(p.data, p.size, h.levels[last].vertices, 0, 12, &side));
+        EXPECT_TRUE(side.extraPositions.empty());
+      }
+      if (p.kind == wavemesh::kSideTriangles) {
+        ++kind7;
+        ASSERT_TRUE(wavemesh::decodeSideData(p.data, p.size, h.levels[last].vertices, 4, 12, &side));
+        EXPECT_TRUE(side.mergeCopy.empty());
+        EXPECT_EQ(side.sideTriangles.size(), 3u * 4);
+        EXPECT_EQ(side.extraPositions.size(), 3u);
+      }
+    }
+    EXPECT_EQ(kind3, k == 0 ? 1 : 0) << "chunk " << k;
+    EXPECT_EQ(kind7, k == last ? 1 : 0) << "chunk " << k;
+    offset += h.levels[k].chunkBytes;
+    if (k == 0) chunk0End = offset;
+  }
+  // The header and chunk 0 alone: the base level, without the side triangles.
+  wavemesh::DecodedMesh base, full;
+  ASSERT_TRUE(wavemesh::decode(stream.data(), chunk0End, &base).ok());
+  EXPECT_EQ(base.level, 0);
+  EXPECT_EQ(base.mesh.triangleCount(), h.levels[0].triangles);
+  ASSERT_TRUE(wavemesh::decode(stream.data(), stream.size(), &full).ok());
+  EXPECT_EQ(full.mesh.triangleCount(), mesh.triangleCount());
+  EXPECT_EQ(full.mesh.vertexCount(), mesh.vertexCount());
 }
 
 }  // namespace

@@ -57,63 +57,59 @@ struct BaseGeometryModels {
 // predict through this class.
 class BasePredictions {
  public:
-  BasePredictions(bool fromTriangles, const std::vector<uint32_t>& tris, const std::vector<int32_t>& decoded)
-      : fromTriangles_(fromTriangles), tris_(tris), pos_(decoded), third_(fromTriangles ? tris.size() / 2 : 0) {}
+  BasePredictions(bool fromTriangles, const std::vector<uint32_t>& tris, uint32_t vertexCount,
+                  const std::vector<int32_t>& decoded)
+      : pos_(decoded) {
+    if (fromTriangles) corners_ = baseCorners(tris, vertexCount);
+  }
 
   // The prediction of vertex `v` (the next new one), 3 coordinates.
-  void next(uint32_t v, int64_t* out) {
-    if (!fromTriangles_) {
-      previous(v, out);
-      return;
-    }
-    // The triangles up to the one where v first appears: their edges enter the map once all
-    // their corners are known.
-    while (corner_ < tris_.size() && tris_[corner_] < v) advanceCorner();
-    if (corner_ >= tris_.size()) {
-      previous(v, out);
-      return;
-    }
-    const size_t t = corner_ - corner_ % 3;
-    const int k = static_cast<int>(corner_ % 3);
-    const uint32_t a = tris_[t + (k + 1) % 3], b = tris_[t + (k + 2) % 3];
-    const bool knowA = a < v, knowB = b < v;
-    if (knowA && knowB) {
-      const uint32_t* x = third_.find(edgeKey(a, b));
+  void next(uint32_t v, int64_t* out) const {
+    const BaseCorners* c = v < corners_.size() ? &corners_[v] : nullptr;
+    if (c && c->knowA && c->knowB) {
       for (int ax = 0; ax < 3; ++ax) {
-        const int64_t pa = pos_[3 * a + ax], pb = pos_[3 * b + ax];
-        out[ax] = x ? pa + pb - pos_[3 * size_t{*x} + ax] : (pa + pb) >> 1;
+        const int64_t pa = pos_[3 * size_t{c->a} + ax], pb = pos_[3 * size_t{c->b} + ax];
+        out[ax] = c->hasOpposite ? pa + pb - pos_[3 * size_t{c->opposite} + ax] : (pa + pb) >> 1;
       }
-    } else if (knowA || knowB) {
-      const uint32_t c = knowA ? a : b;
-      for (int ax = 0; ax < 3; ++ax) out[ax] = pos_[3 * c + ax];
+    } else if (c && (c->knowA || c->knowB)) {
+      const uint32_t k = c->knowA ? c->a : c->b;
+      for (int ax = 0; ax < 3; ++ax) out[ax] = pos_[3 * size_t{k} + ax];
     } else {
-      previous(v, out);
+      for (int ax = 0; ax < 3; ++ax) out[ax] = v == 0 ? 0 : pos_[3 * size_t{v - 1} + ax];
     }
-    advanceCorner();
   }
 
  private:
-  void previous(uint32_t v, int64_t* out) const {
-    for (int ax = 0; ax < 3; ++ax) out[ax] = v == 0 ? 0 : pos_[3 * size_t{v - 1} + ax];
-  }
-  // Past one corner; at the end of a triangle, its edges enter the map (first triangle wins).
-  void advanceCorner() {
-    ++corner_;
-    if (corner_ % 3 != 0) return;
-    const uint32_t* f = &tris_[corner_ - 3];
-    for (int i = 0; i < 3; ++i) {
-      const uint64_t key = edgeKey(f[i], f[(i + 1) % 3]);
-      if (!third_.contains(key)) third_.set(key, f[(i + 2) % 3]);
-    }
-  }
-
-  const bool fromTriangles_;
-  const std::vector<uint32_t>& tris_;
   const std::vector<int32_t>& pos_;
-  EdgeMap third_;  // edge -> the opposite corner of the first triangle holding it
-  size_t corner_ = 0;
+  std::vector<BaseCorners> corners_;  // empty: every prediction from the previous vertex
 };
 }  // namespace
+
+std::vector<BaseCorners> baseCorners(const std::vector<uint32_t>& tris, uint32_t vertexCount) {
+  std::vector<BaseCorners> out(vertexCount);
+  EdgeMap third(tris.size() / 2);  // edge -> the opposite corner of the first triangle holding it
+  uint32_t nextNew = 0;
+  for (size_t t = 0; t + 2 < tris.size(); t += 3) {
+    const uint32_t* f = &tris[t];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = f[k];
+      if (v != nextNew || v >= vertexCount) continue;  // not a first appearance
+      ++nextNew;
+      BaseCorners& c = out[v];
+      c.a = f[(k + 1) % 3], c.b = f[(k + 2) % 3];
+      c.knowA = c.a < v, c.knowB = c.b < v;
+      if (c.knowA && c.knowB) {
+        // The triangles before this one: this one's edges enter the map after it.
+        if (const uint32_t* x = third.find(edgeKey(c.a, c.b))) c.hasOpposite = true, c.opposite = *x;
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      const uint64_t key = edgeKey(f[i], f[(i + 1) % 3]);
+      if (!third.contains(key)) third.set(key, f[(i + 2) % 3]);  // the first triangle wins
+    }
+  }
+  return out;
+}
 
 namespace {
 std::vector<uint8_t> encodeBaseConnectivityAs(bool cached, const std::vector<uint32_t>& tris) {
@@ -204,8 +200,8 @@ std::vector<uint8_t> encodeBaseGeometryAs(bool raw, bool predicted, const std::v
     return out;
   }
   rc.encode(m.predicted, predicted);
-  BasePredictions predictions(predicted, tris, positions);
   const uint32_t vertices = static_cast<uint32_t>(positions.size() / 3);
+  BasePredictions predictions(predicted, tris, vertices, positions);
   for (uint32_t v = 0; v < vertices; ++v) {
     int64_t pred[3];
     predictions.next(v, pred);
@@ -242,7 +238,7 @@ bool decodeBaseGeometry(const uint8_t* data, size_t size, uint32_t vertexCount, 
     return true;
   }
   const bool predicted = rc.decode(m.predicted) != 0;
-  BasePredictions predictions(predicted, tris, *positions);
+  BasePredictions predictions(predicted, tris, vertexCount, *positions);
   for (uint32_t v = 0; v < vertexCount; ++v) {
     int64_t pred[3];
     predictions.next(v, pred);

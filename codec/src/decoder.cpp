@@ -123,6 +123,28 @@ struct StreamDecoder::State {
     return false;
   }
 
+  // In the last chunk: the extra vertices and side triangles (kind 7, absent when there are
+  // none), then the counts of the full mesh checked against the header (5.2).
+  Status decodeSideTriangles(int k, const std::vector<SubStream>& parts) {
+    if (k + 1 != levelCount()) return Status::Ok();
+    const LevelEntry& last = header.levels.back();
+    const uint32_t maxSide = header.fullTriangles - last.triangles;  // checked in chunk 0
+    if (const SubStream* full = findSubStream(parts, kSideTriangles)) {
+      SideData extra;
+      if (!decodeSideData(full->data, full->size, last.vertices, maxSide, header.grid.bits, &extra) || !extra.mergeCopy.empty())
+        return corrupt(k, "bad side triangles");
+      side.extraPositions = std::move(extra.extraPositions);
+      side.sideTriangles = std::move(extra.sideTriangles);
+    }
+    const uint64_t sideVertices = uint64_t{last.vertices} - side.mergeCopy.size() + side.extraPositions.size() / 3;
+    for (uint32_t o : side.sideTriangles)
+      if (o >= sideVertices) return corrupt(k, "a side triangle beyond the side numbering");
+    const uint64_t outTriangles = uint64_t{last.triangles} + side.sideTriangles.size() / 3;
+    if (sideVertices > header.fullVertices || outTriangles != header.fullTriangles)
+      return corrupt(k, "side data does not match the header's counts");
+    return Status::Ok();
+  }
+
   Status decodeChunk(int k, const uint8_t* data, size_t size) {
     if (!chunkCheckOk(header.streamId, static_cast<uint32_t>(k), data, size))
       return corrupt(k, "the chunk's check does not match its bytes (damaged, or a chunk of another stream)");
@@ -146,16 +168,18 @@ struct StreamDecoder::State {
       if (header.levels.size() > 1) topology.build(triangles, entry.vertices, false);
       const LevelEntry& last = header.levels.back();
       if (header.fullTriangles < last.triangles) return corrupt(0, "fewer triangles in the full mesh than in its last level");
-      if (!decodeSideData(sideData->data, sideData->size, last.vertices, header.fullTriangles - last.triangles, bits, &side))
+      // The merges; the extra vertices and side triangles come with the last chunk (5.1).
+      if (!decodeSideData(sideData->data, sideData->size, last.vertices, 0, bits, &side) || !side.extraPositions.empty())
         return corrupt(0, "bad side data");
-      const uint64_t outVertices = uint64_t{last.vertices} - side.mergeCopy.size() + side.extraPositions.size() / 3;
-      const uint64_t outTriangles = uint64_t{last.triangles} + side.sideTriangles.size() / 3;
-      if (outVertices > header.fullVertices || outTriangles != header.fullTriangles)
+      if (uint64_t{last.vertices} - side.mergeCopy.size() > header.fullVertices)
         return corrupt(0, "side data does not match the header's counts");
+      if (Status s = decodeSideTriangles(k, parts); !s.ok()) return s;
       extendOwners(entry.vertices);
-      std::vector<Parents> none(channels.channels > 0 ? entry.vertices : 0);
-      return decodeWedges(k, attributeCoder, 0, entry.vertices, none);
+      std::vector<Parents> parents;
+      if (channels.channels > 0) baseVertexParents(baseCorners(triangles, entry.vertices), owner, &parents);
+      return decodeWedges(k, attributeCoder, 0, entry.vertices, parents);
     }
+    if (Status s = decodeSideTriangles(k, parts); !s.ok()) return s;
     const SubStream* connSub = findSubStream(parts, kRefinement);
     const SubStream* geomSub = findSubStream(parts, kResiduals);
     if (!connSub || !geomSub) return corrupt(k, "missing refinement sub-stream");
@@ -210,13 +234,13 @@ struct StreamDecoder::State {
       for (uint32_t v = firstNew; v < firstNew + count; ++v) plainWedges += owner[v] == v;
     } else {
       NewVertexFaces faces;
-      const bool normals = k > 0 && wantsNormals(channels);
+      const bool normals = wantsNormals(channels);
       if (normals) faces.build(triangles, firstNew, count);
       for (uint32_t i = 0; i < count; ++i) {
         const uint32_t v = firstNew + i;
         VertexGeometry g;
         if (normals) faces.geometry(triangles, positions.data(), i, &g);
-        if (k > 0) g.positions = positions.data();
+        g.positions = positions.data();
         g.vertex = v;
         if (owner[v] != v) {
           addCopy(&wedges, v, owner[v]);
@@ -389,7 +413,8 @@ Status readInfo(const uint8_t* data, size_t size, StreamInfo* info) {
     li.triangles = last ? header.fullTriangles : l.triangles;
     li.bytes = l.chunkBytes + (k == 0 ? offset : 0);
     for (const SubStream& p : parts) {
-      if (p.kind == kBaseConnectivity || p.kind == kSideData || p.kind == kRefinement) li.connectivity_bits += 8 * p.size;
+      if (p.kind == kBaseConnectivity || p.kind == kSideData || p.kind == kSideTriangles || p.kind == kRefinement)
+        li.connectivity_bits += 8 * p.size;
       if (p.kind == kBaseGeometry || p.kind == kResiduals) li.geometry_bits += 8 * p.size;
       if (p.kind == kAttributes) li.attribute_bits += 8 * p.size;
     }

@@ -670,8 +670,16 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   std::vector<uint8_t> chunk0;
   appendSubStream(kBaseConnectivity, encodeBaseConnectivity(written.baseTriangles), &chunk0);
   appendSubStream(kBaseGeometry, encodeBaseGeometry(basePositions, written.baseTriangles, options.position_bits), &chunk0);
-  appendSubStream(kSideData, encodeSideData(side, options.position_bits), &chunk0);
+  // The merges apply at every level (chunk 0); the extra vertices and side triangles only to
+  // the full mesh (the last chunk, only when there are any): a coarse level does not wait for
+  // them (spec 5).
+  SideData merges, full;
+  merges.mergeCopy = side.mergeCopy, merges.mergeTarget = side.mergeTarget;
+  full.extraPositions = side.extraPositions, full.sideTriangles = side.sideTriangles;
+  appendSubStream(kSideData, encodeSideData(merges, options.position_bits), &chunk0);
   written.chunks.insert(written.chunks.begin(), std::move(chunk0));
+  if (!full.extraPositions.empty() || !full.sideTriangles.empty())
+    appendSubStream(kSideTriangles, encodeSideData(full, options.position_bits), &written.chunks.back());
 
   // Attributes, chunk by chunk: the wedges of each level's new vertices (spec 8).
   {
@@ -687,6 +695,12 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
       for (uint32_t r : reps) values.insert(values.end(), inputChannels.data() + size_t{r} * C, inputChannels.data() + size_t{r} * C + C);
       encodeVertexWedges(rc, models, channels, &table, v, p, g, values.data(), static_cast<uint32_t>(reps.size()));
     };
+    // The base vertices' parents and normals, as the decoder makes them from chunk 0 (8.3).
+    std::vector<Parents> baseParents;
+    std::vector<VertexGeometry> baseNormals;
+    const uint32_t baseVertices = written.entries[0].vertices;
+    if (C > 0) baseVertexParents(baseCorners(written.baseTriangles, baseVertices), owner, &baseParents);
+    if (wantsNormals(channels)) newVertexNormals(written.baseTriangles, written.positions.data(), 0, baseVertices, &baseNormals);
     const size_t levelCount = written.chunks.size();
     uint32_t next = 0;
     for (size_t k = 0; k < levelCount; ++k) {
@@ -700,8 +714,11 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
           for (int j = 0; j < p.count; ++j) p.id[j] = owner[p.id[j]];
           p.opposite = owner[p.opposite];
           if (!written.normals[k - 1].empty()) g = written.normals[k - 1][i];
-          g.positions = written.positions.data();
+        } else {
+          if (!baseParents.empty()) p = baseParents[i];
+          if (!baseNormals.empty()) g = baseNormals[i];
         }
+        g.positions = written.positions.data();
         g.vertex = next;
         codeVertex(rc, next, p, g);
       }

@@ -19,17 +19,18 @@
 namespace wavemesh {
 
 constexpr uint8_t kMagic[4] = {'W', 'M', 'S', 'H'};
-constexpr uint8_t kVersion = 7;
+constexpr uint8_t kVersion = 8;
 
 // Sub-stream kinds.
 enum SubStreamKind : uint8_t {
   kBaseConnectivity = 1,  // chunk 0: base mesh triangles
   kBaseGeometry = 2,      // chunk 0: base mesh grid positions
-  kSideData = 3,          // chunk 0: vertex merges, extra vertices, side triangles
+  kSideData = 3,          // chunk 0: vertex merges
   kRefinement = 4,        // chunk k: connectivity symbols of the refinement
   kResiduals = 5,         // chunk k: position residuals of the new vertices
   kAttributes = 6,        // chunk k: wedges of the new vertices; last chunk: also the side
                           // data's extra vertices and every corner's wedge
+  kSideTriangles = 7,     // last chunk, when there are any: extra vertices, side triangles
 };
 
 // Decoder limits: the largest mesh a stream may describe. A legitimate stream of a few

@@ -17,8 +17,8 @@ constexpr int kParametricTuples = 2;  // the parents' first tuples extended to t
 constexpr int kFraction = 16;         // fixed-point bits of the triangle parameters
 
 struct Tuple {
-  uint32_t w[3];
-  uint64_t distance;
+  uint32_t w[3] = {0, 0, 0};  // the first `count` of them used (a base vertex may have one parent)
+  uint64_t distance = 0;
 };
 
 struct Candidate {
@@ -102,6 +102,7 @@ struct VertexCandidates {
   int triangles = 0;
   int64_t s = 0, t = 0;
   int faces = 0;  // face normals offered (kFace), those of VertexGeometry
+  bool geometry = false;  // the vertex has a position (VertexGeometry::positions): kGeometric, kFace
 };
 
 // The opposite vertex's wedge most alike the tuple's two (the first on ties).
@@ -128,7 +129,8 @@ void prepare(const AttributeChannels& ac, const WedgeTable& t, const Parents& p,
   vc->tupleCount = p.count > 0 ? parentTuples(ac, t, p, vc->tuples) : 0;
   vc->triangles = 0;
   // The parameters only for an attribute that reads them (none, for positions alone).
-  if (p.count > 0 && g.positions && ac.anyParametric) {
+  vc->geometry = g.positions != nullptr;
+  if (p.count >= 2 && (p.count == 3 || p.hasOpposite) && g.positions && ac.anyParametric) {
     const uint32_t c = p.count == 3 ? p.id[2] : p.opposite;
     if (triangleParameters(g.positions, p.id[0], p.id[1], c, g.vertex, &vc->s, &vc->t)) {
       for (int i = 0; i < vc->tupleCount && i < kParametricTuples; ++i) {
@@ -149,18 +151,16 @@ int candidates(const VertexCandidates& vc, const AttributeLayout& a, uint32_t st
   const Parents& p = *vc.p;
   int n = 0;
   for (uint32_t k = j; k-- > 0 && n < kMaxTuples;) out[n++] = {kSameVertex, 1, {start + k, 0, 0}};
-  if (p.count > 0) {
-    if (parametric(a))
-      for (int i = 0; i < vc.triangles; ++i) out[n++] = {kParametric, 3, {vc.triangle[i][0], vc.triangle[i][1], vc.triangle[i][2]}};
-    if (geometric(a)) {
-      out[n++] = {kGeometric, 0, {0, 0, 0}};
-      for (int i = 0; i < vc.faces; ++i) out[n++] = {kFace, 0, {static_cast<uint32_t>(i), 0, 0}};
-    }
-    for (int i = 0; i < vc.tupleCount; ++i)
-      out[n++] = {kParents, p.count, {vc.tuples[i].w[0], vc.tuples[i].w[1], vc.tuples[i].w[2]}};
-  } else if (j == 0) {
-    out[n++] = start > 0 ? Candidate{kPrevious, 1, {start - 1, 0, 0}} : Candidate{kPrevious, 0, {0, 0, 0}};
+  if (parametric(a))
+    for (int i = 0; i < vc.triangles; ++i) out[n++] = {kParametric, 3, {vc.triangle[i][0], vc.triangle[i][1], vc.triangle[i][2]}};
+  if (geometric(a) && vc.geometry) {
+    out[n++] = {kGeometric, 0, {0, 0, 0}};
+    for (int i = 0; i < vc.faces; ++i) out[n++] = {kFace, 0, {static_cast<uint32_t>(i), 0, 0}};
   }
+  for (int i = 0; i < vc.tupleCount; ++i)
+    out[n++] = {kParents, p.count, {vc.tuples[i].w[0], vc.tuples[i].w[1], vc.tuples[i].w[2]}};
+  if ((p.count == 0 || p.base) && j == 0)
+    out[n++] = start > 0 ? Candidate{kPrevious, 1, {start - 1, 0, 0}} : Candidate{kPrevious, 0, {0, 0, 0}};
   return n;
 }
 
@@ -233,6 +233,7 @@ int countContext(const WedgeTable& t, const Parents& p, uint32_t start) {
 BitModel* candidateModels(WedgeModels& m, int attribute, uint32_t j) {
   return &m.candidate[(2 * static_cast<size_t>(attribute) + (j > 0)) * WedgeModels::kCandidateModels];
 }
+SIntModel& residualModel(WedgeModels& m, int channel, Kind kind) { return m.residual[kKinds * static_cast<size_t>(channel) + kind]; }
 
 void startVertex(WedgeTable* t, uint32_t v) {
   if (t->first.size() <= v) t->first.resize(v + 1, 0), t->count.resize(v + 1, 0);
@@ -319,6 +320,20 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
   for (uint32_t f : centreFace) {
     for (int i = 0; i < 3; ++i) p->id[i] = own(coarse[3 * size_t{f} + i]);
     (p++)->count = 3;
+  }
+}
+
+void baseVertexParents(const std::vector<BaseCorners>& corners, const std::vector<uint32_t>& owner,
+                       std::vector<Parents>* out) {
+  out->assign(corners.size(), Parents());
+  for (size_t v = 0; v < corners.size(); ++v) {
+    const BaseCorners& c = corners[v];
+    Parents& p = (*out)[v];
+    p.base = true;
+    if (c.knowA) p.id[p.count++] = owner[c.a];
+    if (c.knowB) p.id[p.count++] = owner[c.b];
+    p.hasOpposite = c.hasOpposite;
+    p.opposite = c.hasOpposite ? owner[c.opposite] : 0;
   }
 }
 
@@ -427,13 +442,13 @@ void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannel
         if (cost.total >= bestCost) continue;  // its index alone costs more than the best
         predict(*t, vc, g, ac.layouts[a], cands[c], f, pred);
         for (int i = 0; i < k && cost.total < bestCost; ++i)
-          m.residual[kKinds * static_cast<size_t>(f + i) + cands[c].kind].binarise(cost, wrapSub(value[f + i], pred[i]));
+          residualModel(m, f + i, cands[c].kind).binarise(cost, wrapSub(value[f + i], pred[i]));
         if (cost.total < bestCost) bestCost = cost.total, best = c;
       }
       codeIndex(rc, candidateModels(m, static_cast<int>(a), j), best, nc);
       predict(*t, vc, g, ac.layouts[a], cands[best], f, pred);
       for (int i = 0; i < k; ++i)
-        m.residual[kKinds * static_cast<size_t>(f + i) + cands[best].kind].encode(rc, wrapSub(value[f + i], pred[i]));
+        residualModel(m, f + i, cands[best].kind).encode(rc, wrapSub(value[f + i], pred[i]));
     }
     t->values.insert(t->values.end(), value, value + ac.channels);
     t->owner.push_back(v);
@@ -466,7 +481,7 @@ bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannel
       predict(*t, vc, g, ac.layouts[a], cands[c], f, pred);
       for (int i = 0; i < k; ++i) {
         int32_t r;
-        if (!decodeResidual(rc, m.residual[kKinds * static_cast<size_t>(f + i) + cands[c].kind], &r)) return false;
+        if (!decodeResidual(rc, residualModel(m, f + i, cands[c].kind), &r)) return false;
         const int32_t x = wrapAdd(pred[i], r);
         if (!channelInRange(ac.layouts[a], i, x)) return false;
         t->values[at + f + i] = x;

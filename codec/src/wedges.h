@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "attribute_values.h"
+#include "base_mesh_coder.h"
 #include "entropy.h"
 
 namespace wavemesh {
@@ -69,16 +70,21 @@ struct WedgeModels {
   void init(const AttributeChannels& ac);
 };
 
-// A vertex's parents: 2 (edge child), 3 (face centre) or 0 (base and extra vertices); for an
-// edge child also the vertex opposite its edge in the coarse face of the split half-edge.
+// A vertex's parents: 2 (edge child), 3 (face centre), or for a base vertex the earlier
+// corners of the triangle where it first appears (0 to 2; baseVertexParents), 0 for extra
+// vertices. With 2, also the vertex opposite their edge: for an edge child, in the coarse
+// face of the split half-edge; for a base vertex, in the first earlier triangle on that edge,
+// if there is one.
 struct Parents {
   uint32_t id[3];
   int count = 0;
   uint32_t opposite = 0;
+  bool hasOpposite = true;
+  bool base = false;  // a base vertex: also offered the previous wedge (spec 8.6)
 };
 
 // What both sides know of a new vertex beyond its parents when its wedges are coded: the
-// grid positions of the level (3 per vertex; null for vertices without parents) and the sum
+// grid positions of the level (3 per vertex; null for the extra vertices) and the sum
 // of the (b - a) x (c - a) normals of the level's faces around it.
 struct VertexGeometry {
   static constexpr int kFaces = 6;
@@ -116,6 +122,12 @@ void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* pos
 void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int32_t>& splitEdge,
                       const std::vector<uint32_t>& centreFace, const std::vector<uint32_t>& owner,
                       std::vector<Parents>* out);
+
+// The parents of the base vertices 0 .. corners.size() - 1 (spec 8.3, BaseParents): the
+// earlier corners of the triangle where each first appears and, when both are, the vertex
+// opposite their edge, each replaced by its owner (`owner` covers the base vertices).
+void baseVertexParents(const std::vector<BaseCorners>& corners, const std::vector<uint32_t>& owner,
+                       std::vector<Parents>* out);
 
 // The last level's corner list (spec 8.3, FinalCorners): the corners of the manifold
 // triangles through `owner` (decoded vertex -> the vertex owning its wedges), then those of

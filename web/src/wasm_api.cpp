@@ -8,7 +8,7 @@
 //   WmInfo     the level table of a stream: wm_read_info
 //   WmDecoder  an incremental decoder that reports every level it completes, one by one
 //
-// Vertex attributes (stream version 7) are exported by wm_mesh_attribute_*, from the decoded
+// Vertex attributes (stream version 8) are exported by wm_mesh_attribute_*, from the decoded
 // mesh's Mesh::attributes.
 #include <wavemesh/wavemesh.h>
 

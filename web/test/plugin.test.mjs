@@ -1,6 +1,6 @@
 // Node tests of the three.js plugin with GLTFLoader in this thread (no Worker): the project's
 // own samples, encoded here; semantics the extension maps to stream attributes (stream
-// version 7) come from the decoded stream, the others from their accessors; bad extension
+// version 8) come from the decoded stream, the others from their accessors; bad extension
 // objects give clear errors.
 import assert from 'node:assert/strict';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
@@ -120,7 +120,7 @@ describe('plugin in Node', () => {
     assert.equal(mesh.geometry.attributes.normal.count, mesh.geometry.attributes.position.count);
   });
 
-  test('semantics the extension maps to stream attributes come from the stream (version 7), others from accessors', async () => {
+  test('semantics the extension maps to stream attributes come from the stream (version 8), others from accessors', async () => {
     const data = withJson(glb, (json) => {
       // The test decoder below replaces the stream's attributes with its own (ids 1 and 5):
       // the extension maps NORMAL to it and leaves TEXCOORD_0 to its accessor.
