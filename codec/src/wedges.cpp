@@ -118,7 +118,7 @@ uint32_t closestWedge(const AttributeChannels& ac, const WedgeTable& t, uint32_t
 }
 
 bool parametric(const AttributeLayout& a) {
-  return a.desc.quantization == AttributeQuantization::kGrid ||
+  return a.desc.quantization == AttributeQuantization::kGrid || a.desc.quantization == AttributeQuantization::kWeights ||
          (a.desc.quantization == AttributeQuantization::kExact && a.desc.component_type == kFloat32);
 }
 bool geometric(const AttributeLayout& a) { return a.desc.quantization == AttributeQuantization::kOctahedral && a.desc.components == 3; }
