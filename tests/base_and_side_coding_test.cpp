@@ -18,6 +18,7 @@
 #include "../codec/src/side_data.h"
 #include "../codec/src/stream_format.h"
 #include "../codec/src/stream_header.h"
+#include "fuzz/fuzz_util.h"  // repairChecks: a crafted stream past its CRCs
 #include "mesh_generators.h"
 #include "wavemesh/wavemesh.h"
 
@@ -295,6 +296,28 @@ TEST(SideCoding, SideTrianglesTravelInTheLastChunk) {
     EXPECT_EQ(kind7, k == last ? 1 : 0) << "chunk " << k;
     offset += h.levels[k].chunkBytes;
     if (k == 0) chunk0End = offset;
+  }
+  // Crafted streams, their checks made to match (fuzz_util.h): every misplaced side datum is
+  // refused with its message, never decoded into a wrong mesh.
+  auto refused = [&](std::vector<uint8_t> bytes, const std::string& words) {
+    wavemesh_fuzz::repairChecks(&bytes);
+    wavemesh::DecodedMesh out;
+    const wavemesh::Status s = wavemesh::decode(bytes.data(), bytes.size(), &out);
+    EXPECT_EQ(s.code, wavemesh::StatusCode::kCorrupt) << words;
+    EXPECT_NE(s.message.find(words), std::string::npos) << s.message;
+  };
+  const size_t lastChunk = stream.size() - h.levels[last].chunkBytes;
+  size_t kind7 = 0;  // where the kind-7 payload starts
+  std::vector<wavemesh::SubStream> parts;
+  ASSERT_TRUE(wavemesh::splitChunk(stream.data() + lastChunk, h.levels[last].chunkBytes - wavemesh::kCheckBytes, &parts));
+  for (const wavemesh::SubStream& p : parts)
+    if (p.kind == wavemesh::kSideTriangles) kind7 = static_cast<size_t>(p.data - stream.data());
+  ASSERT_GT(kind7, lastChunk + 2);
+  ASSERT_EQ(stream[kind7 - 2], wavemesh::kSideTriangles);  // kind, then a one-byte size
+  {
+    std::vector<uint8_t> bytes = stream;  // kind 7 renamed to an unknown kind: the side triangles are missing
+    bytes[kind7 - 2] = 0x55;
+    refused(bytes, "side data does not match the header's counts");
   }
   // The header and chunk 0 alone: the base level, without the side triangles.
   wavemesh::DecodedMesh base, full;
