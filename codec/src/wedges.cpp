@@ -388,11 +388,13 @@ void NewVertexFaces::build(const std::vector<uint32_t>& triangles, uint32_t firs
 
 void NewVertexFaces::geometry(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t i,
                               VertexGeometry* g) const {
+  // Each term only when the ones before it are 0: around a vertex of a curved surface the
+  // first cross term already differs (a tenth of a level's attribute decoding went here).
   auto parallel = [](const int64_t* a, const int64_t* b) {
-    const __int128 c0 = __int128{a[1]} * b[2] - __int128{a[2]} * b[1], c1 = __int128{a[2]} * b[0] - __int128{a[0]} * b[2],
-                   c2 = __int128{a[0]} * b[1] - __int128{a[1]} * b[0];
-    const __int128 dot = __int128{a[0]} * b[0] + __int128{a[1]} * b[1] + __int128{a[2]} * b[2];
-    return c0 == 0 && c1 == 0 && c2 == 0 && dot > 0;
+    if (__int128{a[1]} * b[2] != __int128{a[2]} * b[1]) return false;
+    if (__int128{a[2]} * b[0] != __int128{a[0]} * b[2]) return false;
+    if (__int128{a[0]} * b[1] != __int128{a[1]} * b[0]) return false;
+    return __int128{a[0]} * b[0] + __int128{a[1]} * b[1] + __int128{a[2]} * b[2] > 0;
   };
   for (uint32_t k = start[i]; k < start[i + 1]; ++k) {
     const uint32_t* v = &triangles[3 * size_t{faces[k]}];
