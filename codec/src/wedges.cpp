@@ -1,6 +1,7 @@
 #include "wedges.h"
 
 #include <algorithm>
+#include <cmath>
 #include <climits>
 
 #include "bit_length.h"
@@ -177,10 +178,11 @@ void predict(const WedgeTable& t, const VertexCandidates& vc, const VertexGeomet
     if (c.kind == kParametric) {
       const int64_t va = t.value(c.w[0])[firstChannel + k], vb = t.value(c.w[1])[firstChannel + k],
                     vcc = t.value(c.w[2])[firstChannel + k];
-      const __int128 offset = __int128{vc.s} * (vb - va) + __int128{vc.t} * (vcc - va) + (int64_t{1} << (kFraction - 1));
-      const __int128 limit = __int128{1} << 62;
-      const __int128 clamped = offset < -limit ? -limit : offset > limit ? limit : offset;
-      out[k] = clampToInt32(va + static_cast<int64_t>(clamped >> kFraction));
+      // |s|, |t| <= 2^20 (triangleParameters) and the differences of two int32 below 2^32:
+      // the sum stays below 2^54, so 64-bit arithmetic is exact and the spec's clamp to
+      // +-2^62 never applies (a 128-bit product is a library call in WebAssembly).
+      const int64_t offset = vc.s * (vb - va) + vc.t * (vcc - va) + (int64_t{1} << (kFraction - 1));
+      out[k] = clampToInt32(va + (offset >> kFraction));
       continue;
     }
     int64_t sum = 0;
@@ -388,12 +390,19 @@ void NewVertexFaces::build(const std::vector<uint32_t>& triangles, uint32_t firs
 
 void NewVertexFaces::geometry(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t i,
                               VertexGeometry* g) const {
-  // Each term only when the ones before it are 0: around a vertex of a curved surface the
-  // first cross term already differs (a tenth of a level's attribute decoding went here).
-  auto parallel = [](const int64_t* a, const int64_t* b) {
-    if (__int128{a[1]} * b[2] != __int128{a[2]} * b[1]) return false;
-    if (__int128{a[2]} * b[0] != __int128{a[0]} * b[2]) return false;
-    if (__int128{a[0]} * b[1] != __int128{a[1]} * b[0]) return false;
+  // Whether x0 x1 != y0 y1 exactly. The components are below 2^52, so they convert to double
+  // exactly and each product rounds once (relative error below 2^-53): a difference beyond
+  // 2^-48 of their size is certain, and only products that close are compared in 128 bits (a
+  // library call in WebAssembly).
+  auto differ = [](int64_t x0, int64_t x1, int64_t y0, int64_t y1) {
+    const double x = static_cast<double>(x0) * static_cast<double>(x1), y = static_cast<double>(y0) * static_cast<double>(y1);
+    if (std::fabs(x - y) > 0x1p-48 * (std::fabs(x) + std::fabs(y))) return true;
+    return __int128{x0} * x1 != __int128{y0} * y1;
+  };
+  // Each cross term only when the ones before it are 0: around a vertex of a curved surface
+  // the first already differs (a tenth of a level's attribute decoding went here).
+  auto parallel = [&differ](const int64_t* a, const int64_t* b) {
+    if (differ(a[1], b[2], a[2], b[1]) || differ(a[2], b[0], a[0], b[2]) || differ(a[0], b[1], a[1], b[0])) return false;
     return __int128{a[0]} * b[0] + __int128{a[1]} * b[1] + __int128{a[2]} * b[2] > 0;
   };
   for (uint32_t k = start[i]; k < start[i + 1]; ++k) {
