@@ -218,30 +218,32 @@ struct Encoded {
   std::string report;
 };
 
-Encoded encodeAssetWith(const gltf::Asset& input, int threads, gltf::Codec codec = gltf::Codec::kWavemesh) {
+// `pass` (gltf::encodeAsset or gltf::decodeAsset) on a copy of `input` with `options`: the
+// status, the asset as a GLB and the report, for comparing thread counts.
+template <typename Options>
+Encoded runPass(gltf::Status (*pass)(gltf::Asset*, const Options&, gltf::Report*), const gltf::Asset& input,
+                const Options& options) {
   gltf::Asset asset = input;
-  gltf::EncodeOptions o;
-  o.threads = threads;
-  o.codec = codec;
   gltf::Report report;
   Encoded e;
-  e.status = gltf::encodeAsset(&asset, o, &report);
+  e.status = pass(&asset, options, &report);
   if (e.status.ok()) e.bytes = glb(asset);
   e.report = reportText(report);
   return e;
 }
 
+Encoded encodeAssetWith(const gltf::Asset& input, int threads, gltf::Codec codec = gltf::Codec::kWavemesh) {
+  gltf::EncodeOptions o;
+  o.threads = threads;
+  o.codec = codec;
+  return runPass(&gltf::encodeAsset, input, o);
+}
+
 Encoded decodeAssetWith(const gltf::Asset& input, int threads, int level = -1) {
-  gltf::Asset asset = input;
   gltf::DecodeOptions o;
   o.threads = threads;
   o.level = level;
-  gltf::Report report;
-  Encoded e;
-  e.status = gltf::decodeAsset(&asset, o, &report);
-  if (e.status.ok()) e.bytes = glb(asset);
-  e.report = reportText(report);
-  return e;
+  return runPass(&gltf::decodeAsset, input, o);
 }
 
 void expectSame(const Encoded& a, const Encoded& b, int threads) {
