@@ -1,6 +1,7 @@
 // Round trips of the shared corpus of real meshes (../shared/corpus, or $WAVEMESH_CORPUS):
-// paper/ and classic/ at 8, 12 and 16 bits, edge/ as its README says, and the size of the
-// base mesh of every large mesh ("a real pyramid").
+// paper/, classic/ and cad/ at 8, 12 and 16 bits, edge/ as its README says, and the size of
+// the base mesh of every large mesh of paper/ and classic/ ("a real pyramid"; cad/ not yet,
+// see largeCorpusMeshes).
 //
 // Without the corpus every test here is skipped with a message naming the path, unless
 // WAVEMESH_REQUIRE_CORPUS=1, which makes a missing corpus a failure.
@@ -220,7 +221,7 @@ void roundTrip(const Mesh& mesh, int bits, const std::string& file) {
 
 TEST(Corpus, IsPresent) {
   REQUIRE_CORPUS_OR_SKIP();
-  for (const char* folder : {"paper", "classic", "edge"}) {
+  for (const char* folder : {"paper", "classic", "cad", "edge"}) {
     EXPECT_FALSE(meshFiles(folder).empty())
         << "no mesh file in " << (fs::path(corpusDir()) / folder).string();
   }
@@ -238,7 +239,7 @@ TEST_P(CorpusRoundTrip, LosslessAndLevelsConsistent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, CorpusRoundTrip,
-                         ::testing::ValuesIn(casesOf({"paper", "classic"}, {8, 12, 16})),
+                         ::testing::ValuesIn(casesOf({"paper", "classic", "cad"}, {8, 12, 16})),
                          caseName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CorpusRoundTrip);
 
@@ -373,7 +374,10 @@ INSTANTIATE_TEST_SUITE_P(Corpus, CorpusEdge, ::testing::ValuesIn(casesOf({"edge"
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(CorpusEdge);
 
 // A real pyramid: for every mesh of 5000 or more vertices the base level has at most
-// max(1% of the vertices, 16 per connected component) vertices.
+// max(1% of the vertices, 16 per connected component) vertices. cad/ is not walked here yet:
+// the pyramid stops too early on two of its meshes (at 12 bits cycloidal keeps 1781 of
+// 21 384 vertices against a limit of 1600, solo-body 183 of 8248 against 82), which is
+// the codec's shortfall to fix (issue 16), not the test's.
 std::vector<std::string> largeCorpusMeshes() {
   const std::map<std::string, long> counts = indexedVertexCounts();
   std::vector<std::string> files;
