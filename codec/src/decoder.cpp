@@ -204,8 +204,10 @@ struct StreamDecoder::State {
     const bool facesFirst = header.usesFineMesh();
     // After the last level to decode nothing reads the fine adjacency (refinement.h).
     const bool last = k + 1 == levelCount() || k + 1 == maxLevels;
+    // The fine triangles of the attributes (8.3) read the twins at every level.
+    const bool fineTriangles = wantsFineTriangles(channels);
     const FineAdjacency adjacency = facesFirst && header.usesParallelogram() ? FineAdjacency::kTwinsAndStars
-                                    : last                                     ? FineAdjacency::kNone
+                                    : last && !fineTriangles                   ? FineAdjacency::kNone
                                                                                : FineAdjacency::kTwins;
     if (facesFirst && !refineFaces(triangles, topo, refinementModels, symbols, progress, nullptr, adjacency, &refined))
       return corrupt(k, kBadRefinement);
@@ -218,6 +220,7 @@ struct StreamDecoder::State {
     // Without attributes a new vertex has one wedge and nothing coded: no parents needed.
     std::vector<Parents> parents;
     if (channels.channels > 0) newVertexParents(triangles, refined.splitEdge, refined.centreFace, owner, &parents);
+    if (fineTriangles) newVertexFineTriangles(refined.triangles, refined.topology.twin, coarseVertices, owner, &parents);
     triangles = std::move(refined.triangles);
     topology = std::move(refined.topology);
     topology.triangles = &triangles;

@@ -264,7 +264,8 @@ struct WrittenLevels {
 // `scratch` holds globalCount -1s, and does again on return.
 void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>& base,
                  const std::vector<int32_t>& globalPositions, uint32_t globalCount, const EncodeOptions& options,
-                 bool normals, std::vector<int32_t>* scratch, WrittenLevels* w) {
+                 const AttributeChannels& channels, std::vector<int32_t>* scratch, WrittenLevels* w) {
+  const bool normals = wantsNormals(channels);
   const int bits = options.position_bits;
   const bool midpointOnly = options.prediction == EncodeOptions::Prediction::kMidpointOnly;
   w->decToGlobal.clear();
@@ -352,6 +353,7 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     }
     std::vector<Parents> parents;
     newVertexParents(current, refined.splitEdge, refined.centreFace, {}, &parents);
+    if (wantsFineTriangles(channels)) newVertexFineTriangles(refined.triangles, refined.topology.twin, coarseVertices, {}, &parents);
     std::vector<VertexGeometry> levelNormals;
     if (normals) newVertexNormals(refined.triangles, pos.data(), coarseVertices, static_cast<uint32_t>(parents.size()), &levelNormals);
     w->parents.push_back(std::move(parents));
@@ -625,7 +627,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
   WrittenLevels written;
   for (;;) {
     written = WrittenLevels();
-    writeLevels(levels, current, globalPositions, cut.vertexCount, options, wantsNormals(channels), &scratch, &written);
+    writeLevels(levels, current, globalPositions, cut.vertexCount, options, channels, &scratch, &written);
     if (written.failedLevel < 0) break;
     current = toManifoldIds(std::move(levels[written.failedLevel].fine), levels[written.failedLevel].ids);
     levels.resize(written.failedLevel);
@@ -713,6 +715,8 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
           p = written.parents[k - 1][i];
           for (int j = 0; j < p.count; ++j) p.id[j] = owner[p.id[j]];
           p.opposite = owner[p.opposite];
+          for (int j = 0; j < p.fineCount; ++j)
+            for (uint32_t& x : p.fine[j]) x = owner[x];
           if (!written.normals[k - 1].empty()) g = written.normals[k - 1][i];
         } else {
           if (!baseParents.empty()) p = baseParents[i];

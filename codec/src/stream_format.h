@@ -19,7 +19,7 @@
 namespace wavemesh {
 
 constexpr uint8_t kMagic[4] = {'W', 'M', 'S', 'H'};
-constexpr uint8_t kVersion = 8;
+constexpr uint8_t kVersion = 9;
 
 // Sub-stream kinds.
 enum SubStreamKind : uint8_t {

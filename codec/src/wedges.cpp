@@ -12,8 +12,8 @@ namespace {
 constexpr int kMaxTuples = 8;       // parent wedge tuples kept as candidates
 constexpr int kMaxEnumerated = 64;  // combinations looked at (tuples, corner choices)
 
-enum Kind { kParents = 0, kSameVertex = 1, kPrevious = 2, kParametric = 3, kGeometric = 4, kFace = 5, kKinds = 6 };
-constexpr int kMaxCandidates = kMaxTuples + 2 + 1 + 6 + kMaxTuples;
+enum Kind { kParents = 0, kSameVertex = 1, kPrevious = 2, kParametric = 3, kGeometric = 4, kFace = 5, kFine = 6, kKinds = 7 };
+constexpr int kMaxCandidates = kMaxTuples + 2 + Parents::kFineTriangles + 1 + 6 + kMaxTuples;
 constexpr int kParametricTuples = 2;  // the parents' first tuples extended to the vertex
 constexpr int kFraction = 16;         // fixed-point bits of the triangle parameters
 
@@ -25,7 +25,7 @@ struct Tuple {
 struct Candidate {
   Kind kind;
   int n;          // wedges averaged (0: the value 0); kParametric: the triangle's wedges
-  uint32_t w[3];
+  uint32_t w[3];  // kFace, kFine: w[0] is the index of the face normal or fine triangle
 };
 
 // The parameters (s, t) of position P in the plane of triangle (A, B, C): the least-squares
@@ -104,6 +104,14 @@ struct VertexCandidates {
   int64_t s = 0, t = 0;
   int faces = 0;  // face normals offered (kFace), those of VertexGeometry
   bool geometry = false;  // the vertex has a position (VertexGeometry::positions): kGeometric, kFace
+  // The fine triangles (kFine), worked out when a prediction first reads them: a decoder
+  // needs only the one its index names.
+  struct Fine {
+    bool ready = false;
+    uint32_t w[3];
+    int64_t s, t;
+  };
+  Fine fine[Parents::kFineTriangles];
 };
 
 // The opposite vertex's wedge most alike the tuple's two (the first on ties).
@@ -143,17 +151,39 @@ void prepare(const AttributeChannels& ac, const WedgeTable& t, const Parents& p,
   }
 }
 
+// Fine triangle i of the vertex: the most alike wedge pair of its first two corners, the
+// third corner's wedge most alike them, and the vertex's parameters in its plane (0, 0 for
+// a degenerate triangle, which then predicts the first corner's value).
+const VertexCandidates::Fine& fineTriangle(const AttributeChannels& ac, const WedgeTable& t, const VertexGeometry& g,
+                                           VertexCandidates& vc, int i) {
+  VertexCandidates::Fine& f = vc.fine[i];
+  if (f.ready) return f;
+  const uint32_t* v = vc.p->fine[i];
+  Parents pair;
+  pair.id[0] = v[0], pair.id[1] = v[1], pair.count = 2;
+  Tuple best[kMaxTuples];
+  parentTuples(ac, t, pair, best);
+  f.w[0] = best[0].w[0], f.w[1] = best[0].w[1];
+  f.w[2] = closestWedge(ac, t, v[2], f.w);
+  if (!triangleParameters(g.positions, v[0], v[1], v[2], g.vertex, &f.s, &f.t)) f.s = f.t = 0;
+  f.ready = true;
+  return f;
+}
+
 // Candidates of attribute `a` of wedge j of vertex v (its wedges start at `start`): its
-// earlier wedges, the latest first; the parents' first tuples extended to the vertex
-// (grid and exact float attributes); the summed face normal then each distinct face normal
-// around it (3-vector octahedral attributes); the parents' tuples; or, without parents, the
-// previous wedge (or 0).
+// earlier wedges, the latest first; the parents' first tuples extended to the vertex, then
+// the fine triangles next to it extended to it (grid, weights and exact float attributes);
+// the summed face normal then each distinct face normal around it (3-vector octahedral
+// attributes); the parents' tuples; or, without parents, the previous wedge (or 0).
 int candidates(const VertexCandidates& vc, const AttributeLayout& a, uint32_t start, uint32_t j, Candidate* out) {
   const Parents& p = *vc.p;
   int n = 0;
   for (uint32_t k = j; k-- > 0 && n < kMaxTuples;) out[n++] = {kSameVertex, 1, {start + k, 0, 0}};
-  if (parametric(a))
+  if (parametric(a)) {
     for (int i = 0; i < vc.triangles; ++i) out[n++] = {kParametric, 3, {vc.triangle[i][0], vc.triangle[i][1], vc.triangle[i][2]}};
+    if (vc.geometry)
+      for (int i = 0; i < p.fineCount; ++i) out[n++] = {kFine, 3, {static_cast<uint32_t>(i), 0, 0}};
+  }
   if (geometric(a) && vc.geometry) {
     out[n++] = {kGeometric, 0, {0, 0, 0}};
     for (int i = 0; i < vc.faces; ++i) out[n++] = {kFace, 0, {static_cast<uint32_t>(i), 0, 0}};
@@ -167,24 +197,32 @@ int candidates(const VertexCandidates& vc, const AttributeLayout& a, uint32_t st
 
 int32_t floorMean(int64_t sum, int n) { return static_cast<int32_t>(sum >= 0 ? sum / n : -((-sum + n - 1) / n)); }
 
-void predict(const WedgeTable& t, const VertexCandidates& vc, const VertexGeometry& g, const AttributeLayout& a,
-             const Candidate& c, int firstChannel, int32_t* out) {
+void predict(const AttributeChannels& ac, const WedgeTable& t, VertexCandidates& vc, const VertexGeometry& g,
+             const AttributeLayout& a, const Candidate& c, int firstChannel, int32_t* out) {
   if (c.kind == kGeometric || c.kind == kFace) {
     const int64_t* n = c.kind == kGeometric ? g.normal : g.face[c.w[0]];
     octahedralCoordinates(static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2]), a.desc.bits, &out[0], &out[1]);
     return;
   }
-  for (int k = 0; k < a.channels; ++k) {
-    if (c.kind == kParametric) {
-      const int64_t va = t.value(c.w[0])[firstChannel + k], vb = t.value(c.w[1])[firstChannel + k],
-                    vcc = t.value(c.w[2])[firstChannel + k];
+  if (c.kind == kParametric || c.kind == kFine) {
+    const uint32_t* w = c.w;
+    int64_t s = vc.s, tp = vc.t;
+    if (c.kind == kFine) {
+      const VertexCandidates::Fine& f = fineTriangle(ac, t, g, vc, static_cast<int>(c.w[0]));
+      w = f.w, s = f.s, tp = f.t;
+    }
+    for (int k = 0; k < a.channels; ++k) {
+      const int64_t va = t.value(w[0])[firstChannel + k], vb = t.value(w[1])[firstChannel + k],
+                    vcc = t.value(w[2])[firstChannel + k];
       // |s|, |t| <= 2^20 (triangleParameters) and the differences of two int32 below 2^32:
       // the sum stays below 2^54, so 64-bit arithmetic is exact and the spec's clamp to
       // +-2^62 never applies (a 128-bit product is a library call in WebAssembly).
-      const int64_t offset = vc.s * (vb - va) + vc.t * (vcc - va) + (int64_t{1} << (kFraction - 1));
+      const int64_t offset = s * (vb - va) + tp * (vcc - va) + (int64_t{1} << (kFraction - 1));
       out[k] = clampToInt32(va + (offset >> kFraction));
-      continue;
     }
+    return;
+  }
+  for (int k = 0; k < a.channels; ++k) {
     int64_t sum = 0;
     for (int i = 0; i < c.n; ++i) sum += t.value(c.w[i])[firstChannel + k];
     out[k] = c.n ? floorMean(sum, c.n) : 0;
@@ -325,6 +363,32 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
   }
 }
 
+void newVertexFineTriangles(const std::vector<uint32_t>& triangles, const std::vector<int32_t>& twin, uint32_t firstNew,
+                            const std::vector<uint32_t>& owner, std::vector<Parents>* parents) {
+  NewVertexFaces faces;
+  faces.build(triangles, firstNew, static_cast<uint32_t>(parents->size()));
+  auto own = [&owner](uint32_t v) { return owner.empty() ? v : owner[v]; };
+  for (uint32_t i = 0; i < faces.count; ++i) {
+    const uint32_t c = firstNew + i;
+    Parents& p = (*parents)[i];
+    p.fineCount = 0;
+    for (uint32_t k = faces.start[i]; k < faces.start[i + 1] && p.fineCount < Parents::kFineTriangles; ++k) {
+      const size_t f = 3 * size_t{faces.faces[k]};
+      const size_t r = triangles[f] == c ? 0 : triangles[f + 1] == c ? 1 : 2;
+      const size_t ab = f + (r + 1) % 3;  // the half-edge a -> b
+      const uint32_t a = triangles[ab], b = triangles[f + (r + 2) % 3];
+      if (a >= c || b >= c || twin[ab] < 0) continue;
+      const size_t g = static_cast<size_t>(twin[ab]);
+      const uint32_t d = triangles[g - g % 3 + (g % 3 + 2) % 3];  // the third corner of the face across
+      if (d >= c) continue;
+      uint32_t* x = p.fine[p.fineCount++];
+      x[0] = own(a), x[1] = own(b), x[2] = own(d);
+    }
+  }
+}
+
+bool wantsFineTriangles(const AttributeChannels& ac) { return ac.anyParametric; }
+
 void baseVertexParents(const std::vector<BaseCorners>& corners, const std::vector<uint32_t>& owner,
                        std::vector<Parents>* out) {
   out->assign(corners.size(), Parents());
@@ -451,13 +515,13 @@ void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannel
         FrozenCost cost;
         codeIndex(cost, candidateModels(m, static_cast<int>(a), j), c, nc);
         if (cost.total >= bestCost) continue;  // its index alone costs more than the best
-        predict(*t, vc, g, ac.layouts[a], cands[c], f, pred);
+        predict(ac, *t, vc, g, ac.layouts[a], cands[c], f, pred);
         for (int i = 0; i < k && cost.total < bestCost; ++i)
           residualModel(m, f + i, cands[c].kind).binarise(cost, wrapSub(value[f + i], pred[i]));
         if (cost.total < bestCost) bestCost = cost.total, best = c;
       }
       codeIndex(rc, candidateModels(m, static_cast<int>(a), j), best, nc);
-      predict(*t, vc, g, ac.layouts[a], cands[best], f, pred);
+      predict(ac, *t, vc, g, ac.layouts[a], cands[best], f, pred);
       for (int i = 0; i < k; ++i)
         residualModel(m, f + i, cands[best].kind).encode(rc, wrapSub(value[f + i], pred[i]));
     }
@@ -489,7 +553,7 @@ bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannel
       const int f = ac.first[a], k = ac.layouts[a].channels;
       const int c = decodeIndex(rc, candidateModels(m, static_cast<int>(a), j), nc);
       int32_t pred[4];
-      predict(*t, vc, g, ac.layouts[a], cands[c], f, pred);
+      predict(ac, *t, vc, g, ac.layouts[a], cands[c], f, pred);
       for (int i = 0; i < k; ++i) {
         int32_t r;
         if (!decodeResidual(rc, residualModel(m, f + i, cands[c].kind), &r)) return false;

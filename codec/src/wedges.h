@@ -76,11 +76,19 @@ struct WedgeModels {
 // face of the split half-edge; for a base vertex, in the first earlier triangle on that edge,
 // if there is one.
 struct Parents {
+  static constexpr int kFineTriangles = 4;
   uint32_t id[3];
   int count = 0;
   uint32_t opposite = 0;
   bool hasOpposite = true;
   bool base = false;  // a base vertex: also offered the previous wedge (spec 8.6)
+  // Since version 9, for a new vertex of a refinement level whose stream has a parametric
+  // attribute: up to kFineTriangles triangles (a, b, d) of the level's own mesh next to it,
+  // all three decoded before it (newVertexFineTriangles). Coarse triangles span several
+  // fine ones, whose attribute maps differ (texture seams, low-poly models): these predict
+  // from the vertex's nearest decoded neighbours instead.
+  uint32_t fine[kFineTriangles][3];
+  int fineCount = 0;
 };
 
 // What both sides know of a new vertex beyond its parents when its wedges are coded: the
@@ -122,6 +130,19 @@ void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* pos
 void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int32_t>& splitEdge,
                       const std::vector<uint32_t>& centreFace, const std::vector<uint32_t>& owner,
                       std::vector<Parents>* out);
+
+// Fills the fine triangles of (*parents)[i], the parents of new vertex c = firstNew + i of a
+// level whose refined mesh is `triangles` with half-edge twins `twin` (spec 8.3,
+// FineTriangles): for each face around c in face order, rotated to (c, a, b), when a < c and
+// b < c and the face across a -> b has its third vertex d < c, the triangle (a, b, d), at
+// most Parents::kFineTriangles of them; each id replaced by its owner (an empty `owner`:
+// every vertex its own).
+void newVertexFineTriangles(const std::vector<uint32_t>& triangles, const std::vector<int32_t>& twin, uint32_t firstNew,
+                            const std::vector<uint32_t>& owner, std::vector<Parents>* parents);
+
+// Whether an attribute of the stream is predicted in the plane of a triangle (kGrid,
+// kWeights, exact float32): only then are the fine triangles of newVertexFineTriangles read.
+bool wantsFineTriangles(const AttributeChannels& ac);
 
 // The parents of the base vertices 0 .. corners.size() - 1 (spec 8.3, BaseParents): the
 // earlier corners of the triangle where each first appears and, when both are, the vertex
