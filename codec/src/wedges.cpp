@@ -65,31 +65,26 @@ int parentTuples(const AttributeChannels& ac, const WedgeTable& t, const Parents
     out->distance = 0;
     return 1;
   }
-  Tuple all[kMaxEnumerated];
-  int n = 0;
+  // The first kMaxTuples of the enumeration stably sorted by distance, kept as it goes: an
+  // entry goes after every kept one of no greater distance, so ties keep enumeration order.
+  int kept = 0, n = 0;
   uint32_t digit[3] = {0, 0, 0};
   for (;;) {
-    Tuple& x = all[n];
+    Tuple x;
     for (int i = 0; i < p.count; ++i) x.w[i] = t.first[p.id[i]] + digit[i];
-    x.distance = 0;
     for (int i = 0; i < p.count; ++i)
       for (int k = i + 1; k < p.count; ++k) x.distance += wedgeDistance(ac, t.value(x.w[i]), t.value(x.w[k]));
+    if (kept < kMaxTuples || x.distance < out[kMaxTuples - 1].distance) {
+      int k = kept < kMaxTuples ? kept++ : kMaxTuples - 1;
+      for (; k > 0 && out[k - 1].distance > x.distance; --k) out[k] = out[k - 1];
+      out[k] = x;
+    }
     if (++n == kMaxEnumerated) break;
     int i = p.count - 1;  // the last parent is the least significant digit
     while (i >= 0 && ++digit[i] == t.count[p.id[i]]) digit[i--] = 0;
     if (i < 0) break;
   }
-  // A stable insertion sort: at most 64 entries, usually 1, and no allocation (std::stable_sort
-  // takes a temporary buffer from the heap on every call).
-  for (int i = 1; i < n; ++i) {
-    const Tuple x = all[i];
-    int k = i;
-    for (; k > 0 && all[k - 1].distance > x.distance; --k) all[k] = all[k - 1];
-    all[k] = x;
-  }
-  n = std::min(n, kMaxTuples);
-  std::copy(all, all + n, out);
-  return n;
+  return kept;
 }
 
 // What one vertex's candidates are built from.
@@ -117,6 +112,7 @@ struct VertexCandidates {
 // The opposite vertex's wedge most alike the tuple's two (the first on ties).
 uint32_t closestWedge(const AttributeChannels& ac, const WedgeTable& t, uint32_t v, const uint32_t* w) {
   uint32_t best = t.first[v];
+  if (t.count[v] == 1) return best;  // the usual case: nothing to compare
   uint64_t bestDistance = UINT64_MAX;
   for (uint32_t k = 0; k < t.count[v] && k < kMaxEnumerated; ++k) {
     const uint32_t x = t.first[v] + k;
@@ -159,11 +155,18 @@ const VertexCandidates::Fine& fineTriangle(const AttributeChannels& ac, const We
   VertexCandidates::Fine& f = vc.fine[i];
   if (f.ready) return f;
   const uint32_t* v = vc.p->fine[i];
-  Parents pair;
-  pair.id[0] = v[0], pair.id[1] = v[1], pair.count = 2;
-  Tuple best[kMaxTuples];
-  parentTuples(ac, t, pair, best);
-  f.w[0] = best[0].w[0], f.w[1] = best[0].w[1];
+  // parentTuples(v[0], v[1])[0] without the list: the first pair of least distance in the
+  // same enumeration order (v[1]'s wedge the fastest digit, at most kMaxEnumerated pairs).
+  f.w[0] = t.first[v[0]], f.w[1] = t.first[v[1]];
+  if (t.count[v[0]] > 1 || t.count[v[1]] > 1) {
+    uint64_t bestDistance = UINT64_MAX;
+    int tried = 0;
+    for (uint32_t x = 0; x < t.count[v[0]] && tried < kMaxEnumerated; ++x)
+      for (uint32_t y = 0; y < t.count[v[1]] && tried < kMaxEnumerated; ++y, ++tried) {
+        const uint64_t d = wedgeDistance(ac, t.value(t.first[v[0]] + x), t.value(t.first[v[1]] + y));
+        if (d < bestDistance) bestDistance = d, f.w[0] = t.first[v[0]] + x, f.w[1] = t.first[v[1]] + y;
+      }
+  }
   f.w[2] = closestWedge(ac, t, v[2], f.w);
   if (!triangleParameters(g.positions, v[0], v[1], v[2], g.vertex, &f.s, &f.t)) f.s = f.t = 0;
   f.ready = true;
@@ -365,16 +368,16 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
 
 void newVertexFineTriangles(const std::vector<uint32_t>& triangles, const std::vector<int32_t>& twin, uint32_t firstNew,
                             const std::vector<uint32_t>& owner, std::vector<Parents>* parents) {
-  NewVertexFaces faces;
-  faces.build(triangles, firstNew, static_cast<uint32_t>(parents->size()));
   auto own = [&owner](uint32_t v) { return owner.empty() ? v : owner[v]; };
-  for (uint32_t i = 0; i < faces.count; ++i) {
-    const uint32_t c = firstNew + i;
-    Parents& p = (*parents)[i];
-    p.fineCount = 0;
-    for (uint32_t k = faces.start[i]; k < faces.start[i + 1] && p.fineCount < Parents::kFineTriangles; ++k) {
-      const size_t f = 3 * size_t{faces.faces[k]};
-      const size_t r = triangles[f] == c ? 0 : triangles[f + 1] == c ? 1 : 2;
+  const uint32_t count = static_cast<uint32_t>(parents->size());
+  for (Parents& p : *parents) p.fineCount = 0;
+  // One pass over the faces, in order: each new corner's faces come in face order.
+  for (size_t f = 0; f + 2 < triangles.size(); f += 3) {
+    for (size_t r = 0; r < 3; ++r) {
+      const uint32_t c = triangles[f + r];
+      if (c < firstNew || c - firstNew >= count) continue;
+      Parents& p = (*parents)[c - firstNew];
+      if (p.fineCount == Parents::kFineTriangles) continue;
       const size_t ab = f + (r + 1) % 3;  // the half-edge a -> b
       const uint32_t a = triangles[ab], b = triangles[f + (r + 2) % 3];
       if (a >= c || b >= c || twin[ab] < 0) continue;
