@@ -249,17 +249,22 @@ bool decodeResidual(RangeDecoder& rc, SIntModel& m, int32_t* value) {
   return true;
 }
 
-// Truncated unary index among `n` candidates.
+// Truncated unary index among the `n` candidates of list `c`: "not this one" for each place
+// before it. The decision at a place has the model of its candidate's kind, one for the first
+// of the kind in the list and one for the others (since version 9; the list's make-up varies
+// from vertex to vertex, so a model per place mixed unlike decisions).
+int indexSlot(const Candidate* c, int i) { return 2 * c[i].kind + (i > 0 && c[i - 1].kind == c[i].kind ? 1 : 0); }
+static_assert(WedgeModels::kCandidateModels == 2 * kKinds, "two index models per candidate kind");
 template <class Coder>
-void codeIndex(Coder& rc, BitModel* models, int index, int n) {
+void codeIndex(Coder& rc, BitModel* models, int index, const Candidate* c, int n) {
   for (int i = 0; i + 1 < n; ++i) {
-    rc.encode(models[std::min(i, WedgeModels::kCandidateModels - 1)], index > i);
+    rc.encode(models[indexSlot(c, i)], index > i);
     if (index == i) return;
   }
 }
-int decodeIndex(RangeDecoder& rc, BitModel* models, int n) {
+int decodeIndex(RangeDecoder& rc, BitModel* models, const Candidate* c, int n) {
   int i = 0;
-  while (i + 1 < n && rc.decode(models[std::min(i, WedgeModels::kCandidateModels - 1)])) ++i;
+  while (i + 1 < n && rc.decode(models[indexSlot(c, i)])) ++i;
   return i;
 }
 
@@ -516,14 +521,14 @@ void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannel
       // The candidate whose index and residuals cost least with the models as they are.
       for (int c = 0; c < nc; ++c) {
         FrozenCost cost;
-        codeIndex(cost, candidateModels(m, static_cast<int>(a), j), c, nc);
+        codeIndex(cost, candidateModels(m, static_cast<int>(a), j), c, cands, nc);
         if (cost.total >= bestCost) continue;  // its index alone costs more than the best
         predict(ac, *t, vc, g, ac.layouts[a], cands[c], f, pred);
         for (int i = 0; i < k && cost.total < bestCost; ++i)
           residualModel(m, f + i, cands[c].kind).binarise(cost, wrapSub(value[f + i], pred[i]));
         if (cost.total < bestCost) bestCost = cost.total, best = c;
       }
-      codeIndex(rc, candidateModels(m, static_cast<int>(a), j), best, nc);
+      codeIndex(rc, candidateModels(m, static_cast<int>(a), j), best, cands, nc);
       predict(ac, *t, vc, g, ac.layouts[a], cands[best], f, pred);
       for (int i = 0; i < k; ++i)
         residualModel(m, f + i, cands[best].kind).encode(rc, wrapSub(value[f + i], pred[i]));
@@ -554,7 +559,7 @@ bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannel
       Candidate cands[kMaxCandidates];
       const int nc = candidates(vc, ac.layouts[a], start, j, cands);
       const int f = ac.first[a], k = ac.layouts[a].channels;
-      const int c = decodeIndex(rc, candidateModels(m, static_cast<int>(a), j), nc);
+      const int c = decodeIndex(rc, candidateModels(m, static_cast<int>(a), j), cands, nc);
       int32_t pred[4];
       predict(ac, *t, vc, g, ac.layouts[a], cands[c], f, pred);
       for (int i = 0; i < k; ++i) {

@@ -60,9 +60,9 @@ uint64_t wedgeDistance(const AttributeChannels& ac, const int32_t* a, const int3
 void cornerWedges(const AttributeChannels& ac, const WedgeTable& t, const uint32_t* v, uint32_t* out);
 
 struct WedgeModels {
-  static constexpr int kCandidateModels = 8;
+  static constexpr int kCandidateModels = 14;  // per candidate kind: its first place, the others
   UIntModel count[3];
-  std::vector<BitModel> candidate;     // per attribute x (first wedge, later wedge) x position
+  std::vector<BitModel> candidate;     // per attribute x (first wedge, later wedge) x kCandidateModels
   std::vector<SIntModel> residual;     // per channel x predictor kind (wedges.cpp, Kind)
   BitModel cornerPredicted[3];
   UIntModel cornerOther;
