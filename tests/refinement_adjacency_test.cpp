@@ -1,16 +1,19 @@
 // The refinement derives the adjacency of the finer mesh from its own structure instead of
 // searching for it (decoder speed). It must be exactly what a search finds: checked on
 // random refinements (random split, centre, diagonal and flip symbols) of generated meshes.
-// So must the rings of fine neighbours the geometry's blend rule reads from it.
+// So must the rings of fine neighbours the geometry's blend rule reads from it, and the fine
+// triangles the attributes are predicted over (stream version 9).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 #include <vector>
 
 #include "../codec/src/fine_rings.h"
 #include "../codec/src/mesh_topology.h"
 #include "../codec/src/refinement.h"
+#include "../codec/src/wedges.h"
 #include "mesh_generators.h"
 
 namespace {
@@ -104,6 +107,62 @@ TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
   }
   EXPECT_GT(compared, 30);  // most random refinements are manifold
   EXPECT_GT(rings, 1000);
+}
+
+// newVertexFineTriangles (spec 8.3, FineTriangles) from the refinement's own twins must be
+// what a search of the fine triangles finds: for each new vertex c, its faces in order,
+// rotated to (c, a, b), with a, b < c, the face holding b -> a with third corner d < c, at
+// most four; through an owner map that sends some vertices to lower ones.
+TEST(RefinementAdjacency, FineTrianglesAreTheSearchedNeighbours) {
+  const std::vector<wavemesh::Mesh> meshes = {wavemesh_test::randomIrregular(500, 9), wavemesh_test::torusWithHole(14, 9, 3, 2),
+                                              wavemesh_test::openGrid(10, 8)};
+  std::mt19937 rng(20261224);
+  size_t triangles = 0, capped = 0;
+  for (const wavemesh::Mesh& mesh : meshes) {
+    const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
+    wavemesh::Topology coarse;
+    ASSERT_TRUE(coarse.build(mesh.indices, vertices));
+    const std::vector<int32_t> positions = gridPositions(mesh, 0);
+    for (unsigned percent : {20u, 60u}) {
+      for (int round = 0; round < 4; ++round) {
+        wavemesh::RefinementModels models;
+        RandomSymbols symbols{&rng, percent};
+        wavemesh::RefinedLevel refined;
+        ASSERT_TRUE(refine(mesh.indices, coarse, vertices, positions, 14, models, symbols, &refined));
+        const std::vector<uint32_t>& t = refined.triangles;
+        const uint32_t added = static_cast<uint32_t>(refined.splitEdge.size() + refined.centreFace.size());
+        wavemesh::Topology searched;
+        if (!searched.build(t, vertices + added)) continue;  // as above: manifold results only
+        std::vector<uint32_t> owner(vertices + added);
+        for (uint32_t v = 0; v < owner.size(); ++v) owner[v] = v % 7 == 3 ? v / 2 : v;
+        std::vector<wavemesh::Parents> parents(added);
+        wavemesh::newVertexFineTriangles(t, refined.topology.twin, vertices, owner, &parents);
+        for (uint32_t i = 0; i < added; ++i) {
+          const uint32_t c = vertices + i;
+          std::vector<std::array<uint32_t, 3>> expected;
+          for (size_t f = 0; f < t.size(); f += 3)
+            for (size_t r = 0; r < 3; ++r) {
+              if (t[f + r] != c) continue;
+              const uint32_t a = t[f + (r + 1) % 3], b = t[f + (r + 2) % 3];
+              if (a >= c || b >= c) continue;
+              for (size_t g = 0; g < t.size(); g += 3)
+                for (size_t q = 0; q < 3; ++q)
+                  if (t[g + q] == b && t[g + (q + 1) % 3] == a && t[g + (q + 2) % 3] < c)
+                    expected.push_back({owner[a], owner[b], owner[t[g + (q + 2) % 3]]});
+            }
+          if (expected.size() > 4) expected.resize(4), ++capped;
+          ASSERT_EQ(parents[i].fineCount, static_cast<int>(expected.size())) << "vertex " << c;
+          for (size_t k = 0; k < expected.size(); ++k) {
+            const std::array<uint32_t, 3> got = {parents[i].fine[k][0], parents[i].fine[k][1], parents[i].fine[k][2]};
+            ASSERT_EQ(got, expected[k]) << "vertex " << c << ", fine triangle " << k;
+          }
+          triangles += expected.size();
+        }
+      }
+    }
+  }
+  EXPECT_GT(triangles, 1000u);
+  EXPECT_GT(capped, 0u);  // the bound of four is reached
 }
 
 // Answers like RandomSymbols and counts the models the face decisions were given.
