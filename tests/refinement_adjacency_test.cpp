@@ -136,7 +136,9 @@ TEST(RefinementAdjacency, FineTrianglesAreTheSearchedNeighbours) {
         std::vector<uint32_t> owner(vertices + added);
         for (uint32_t v = 0; v < owner.size(); ++v) owner[v] = v % 7 == 3 ? v / 2 : v;
         std::vector<wavemesh::Parents> parents(added);
-        wavemesh::newVertexFineTriangles(t, refined.topology.twin, vertices, owner, &parents);
+        wavemesh::NewVertexFaces faces;
+        faces.build(t, vertices, added);
+        wavemesh::newVertexFineTriangles(t, refined.topology.twin, faces, owner, &parents);
         for (uint32_t i = 0; i < added; ++i) {
           const uint32_t c = vertices + i;
           std::vector<std::array<uint32_t, 3>> expected;

@@ -43,14 +43,17 @@ int64_t readInt(const VertexAttribute& a, size_t v, int c) {
 int32_t orderedBits(uint32_t u) { return (u & 0x80000000u) ? static_cast<int32_t>(~(u & 0x7FFFFFFFu)) : static_cast<int32_t>(u); }
 uint32_t floatBits(int32_t i) { return i < 0 ? (~static_cast<uint32_t>(i) & 0x7FFFFFFFu) | 0x80000000u : static_cast<uint32_t>(i); }
 
-void appendValue(uint16_t type, int64_t v, std::vector<uint8_t>* out) {
+// Little-endian writes at a cursor into room made beforehand (one resize per attribute, not
+// a push_back per byte: that was a twentieth of a textured asset's decoding).
+void putValue(uint16_t type, int64_t v, uint8_t** at) {
   const size_t size = type == kUint32 || type == kFloat32 ? 4 : type >= kInt16 ? 2 : 1;
-  for (size_t i = 0; i < size; ++i) out->push_back(static_cast<uint8_t>(static_cast<uint64_t>(v) >> (8 * i)));
+  for (size_t i = 0; i < size; ++i) (*at)[i] = static_cast<uint8_t>(static_cast<uint64_t>(v) >> (8 * i));
+  *at += size;
 }
-void appendFloat(float x, std::vector<uint8_t>* out) {
+void putFloat(float x, uint8_t** at) {
   uint32_t u;
   std::memcpy(&u, &x, 4);
-  appendValue(kUint32, u, out);
+  putValue(kUint32, u, at);
 }
 
 }  // namespace
@@ -213,32 +216,34 @@ Status quantizeAttribute(const VertexAttribute& a, const std::vector<uint8_t>& u
 void dequantizeAttribute(const AttributeLayout& layout, const int32_t* channels, size_t count, size_t stride,
                          size_t offset, std::vector<uint8_t>* out) {
   const VertexAttribute& a = layout.desc;
-  out->reserve(out->size() + count * a.components * a.componentSize());
+  const size_t before = out->size();
+  out->resize(before + count * a.components * a.componentSize());
+  uint8_t* at = out->data() + before;
   const float maxq = static_cast<float>((uint32_t{1} << (a.bits & 31)) - 1);  // bits <= 24 (checked)
   for (size_t i = 0; i < count; ++i) {
     const int32_t* q = channels + i * stride + offset;
     switch (a.quantization) {
       case Q::kExact:
         for (int c = 0; c < a.components; ++c)
-          appendValue(a.component_type, a.component_type == kFloat32 ? floatBits(q[c]) : static_cast<uint32_t>(q[c]), out);
+          putValue(a.component_type, a.component_type == kFloat32 ? floatBits(q[c]) : static_cast<uint32_t>(q[c]), &at);
         break;
       case Q::kGrid:
-        for (int c = 0; c < a.components; ++c) appendFloat(layout.origin[c] + static_cast<float>(q[c]) * layout.step, out);
+        for (int c = 0; c < a.components; ++c) putFloat(layout.origin[c] + static_cast<float>(q[c]) * layout.step, &at);
         break;
       case Q::kOctahedral: {
         float n[3];
         octDecode(q[0], q[1], a.bits, n);
-        for (float x : n) appendFloat(x, out);
-        if (a.components == 4) appendFloat(q[2] ? -1.0f : 1.0f, out);
+        for (float x : n) putFloat(x, &at);
+        if (a.components == 4) putFloat(q[2] ? -1.0f : 1.0f, &at);
         break;
       }
       case Q::kWeights: {
         int64_t rest = (int64_t{1} << a.bits) - 1;
         for (int c = 0; c + 1 < a.components; ++c) {
-          appendFloat(static_cast<float>(q[c]) / maxq, out);
+          putFloat(static_cast<float>(q[c]) / maxq, &at);
           rest -= q[c];
         }
-        appendFloat(static_cast<float>(rest) / maxq, out);
+        putFloat(static_cast<float>(rest) / maxq, &at);
         break;
       }
     }

@@ -177,7 +177,9 @@ struct StreamDecoder::State {
       extendOwners(entry.vertices);
       std::vector<Parents> parents;
       if (channels.channels > 0) baseVertexParents(baseCorners(triangles, entry.vertices), owner, &parents);
-      return decodeWedges(k, attributeCoder, 0, entry.vertices, parents);
+      NewVertexFaces faces;
+      if (wantsNormals(channels)) faces.build(triangles, 0, entry.vertices);
+      return decodeWedges(k, attributeCoder, 0, entry.vertices, parents, faces);
     }
     if (Status s = decodeSideTriangles(k, parts); !s.ok()) return s;
     const SubStream* connSub = findSubStream(parts, kRefinement);
@@ -220,25 +222,27 @@ struct StreamDecoder::State {
     // Without attributes a new vertex has one wedge and nothing coded: no parents needed.
     std::vector<Parents> parents;
     if (channels.channels > 0) newVertexParents(triangles, refined.splitEdge, refined.centreFace, owner, &parents);
-    if (fineTriangles) newVertexFineTriangles(refined.triangles, refined.topology.twin, coarseVertices, owner, &parents);
+    // The faces around the new vertices, for their normals and their fine triangles.
+    NewVertexFaces faces;
+    if (wantsNormals(channels) || fineTriangles) faces.build(refined.triangles, coarseVertices, entry.vertices - coarseVertices);
+    if (fineTriangles) newVertexFineTriangles(refined.triangles, refined.topology.twin, faces, owner, &parents);
     triangles = std::move(refined.triangles);
     topology = std::move(refined.topology);
     topology.triangles = &triangles;
-    return decodeWedges(k, attributeCoder, coarseVertices, entry.vertices - coarseVertices, parents);
+    return decodeWedges(k, attributeCoder, coarseVertices, entry.vertices - coarseVertices, parents, faces);
   }
 
   // The wedges of level k's `count` new vertices (from `firstNew`, with their parents if the
   // stream has attributes), and at the last level those of the extra vertices and every
   // corner's.
-  Status decodeWedges(int k, RangeDecoder& rc, uint32_t firstNew, uint32_t count, const std::vector<Parents>& parents) {
+  Status decodeWedges(int k, RangeDecoder& rc, uint32_t firstNew, uint32_t count, const std::vector<Parents>& parents,
+                      const NewVertexFaces& faces) {
     const bool last = k + 1 == levelCount();
     const uint64_t limit = last ? header.fullVertices : header.levels[k].outputVertices;
     if (channels.channels == 0) {  // one wedge per vertex that is its own owner: only counted
       for (uint32_t v = firstNew; v < firstNew + count; ++v) plainWedges += owner[v] == v;
     } else {
-      NewVertexFaces faces;
-      const bool normals = wantsNormals(channels);
-      if (normals) faces.build(triangles, firstNew, count);
+      const bool normals = wantsNormals(channels);  // then `faces` is built
       for (uint32_t i = 0; i < count; ++i) {
         const uint32_t v = firstNew + i;
         VertexGeometry g;

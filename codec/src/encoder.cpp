@@ -353,9 +353,12 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
     }
     std::vector<Parents> parents;
     newVertexParents(current, refined.splitEdge, refined.centreFace, {}, &parents);
-    if (wantsFineTriangles(channels)) newVertexFineTriangles(refined.triangles, refined.topology.twin, coarseVertices, {}, &parents);
+    const bool fine = wantsFineTriangles(channels);
+    NewVertexFaces faces;
+    if (normals || fine) faces.build(refined.triangles, coarseVertices, static_cast<uint32_t>(parents.size()));
+    if (fine) newVertexFineTriangles(refined.triangles, refined.topology.twin, faces, {}, &parents);
     std::vector<VertexGeometry> levelNormals;
-    if (normals) newVertexNormals(refined.triangles, pos.data(), coarseVertices, static_cast<uint32_t>(parents.size()), &levelNormals);
+    if (normals) newVertexNormals(refined.triangles, pos.data(), faces, &levelNormals);
     w->parents.push_back(std::move(parents));
     w->normals.push_back(std::move(levelNormals));
     std::vector<uint8_t> chunk;
@@ -702,7 +705,11 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
     std::vector<VertexGeometry> baseNormals;
     const uint32_t baseVertices = written.entries[0].vertices;
     if (C > 0) baseVertexParents(baseCorners(written.baseTriangles, baseVertices), owner, &baseParents);
-    if (wantsNormals(channels)) newVertexNormals(written.baseTriangles, written.positions.data(), 0, baseVertices, &baseNormals);
+    if (wantsNormals(channels)) {
+      NewVertexFaces faces;
+      faces.build(written.baseTriangles, 0, baseVertices);
+      newVertexNormals(written.baseTriangles, written.positions.data(), faces, &baseNormals);
+    }
     const size_t levelCount = written.chunks.size();
     uint32_t next = 0;
     for (size_t k = 0; k < levelCount; ++k) {

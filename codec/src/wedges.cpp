@@ -371,18 +371,16 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
   }
 }
 
-void newVertexFineTriangles(const std::vector<uint32_t>& triangles, const std::vector<int32_t>& twin, uint32_t firstNew,
-                            const std::vector<uint32_t>& owner, std::vector<Parents>* parents) {
+void newVertexFineTriangles(const std::vector<uint32_t>& triangles, const std::vector<int32_t>& twin,
+                            const NewVertexFaces& faces, const std::vector<uint32_t>& owner, std::vector<Parents>* parents) {
   auto own = [&owner](uint32_t v) { return owner.empty() ? v : owner[v]; };
-  const uint32_t count = static_cast<uint32_t>(parents->size());
-  for (Parents& p : *parents) p.fineCount = 0;
-  // One pass over the faces, in order: each new corner's faces come in face order.
-  for (size_t f = 0; f + 2 < triangles.size(); f += 3) {
-    for (size_t r = 0; r < 3; ++r) {
-      const uint32_t c = triangles[f + r];
-      if (c < firstNew || c - firstNew >= count) continue;
-      Parents& p = (*parents)[c - firstNew];
-      if (p.fineCount == Parents::kFineTriangles) continue;
+  for (uint32_t i = 0; i < faces.count; ++i) {
+    const uint32_t c = faces.first + i;
+    Parents& p = (*parents)[i];
+    p.fineCount = 0;
+    for (uint32_t k = faces.start[i]; k < faces.start[i + 1] && p.fineCount < Parents::kFineTriangles; ++k) {
+      const size_t f = 3 * size_t{faces.faces[k]};
+      const size_t r = triangles[f] == c ? 0 : triangles[f + 1] == c ? 1 : 2;
       const size_t ab = f + (r + 1) % 3;  // the half-edge a -> b
       const uint32_t a = triangles[ab], b = triangles[f + (r + 2) % 3];
       if (a >= c || b >= c || twin[ab] < 0) continue;
@@ -493,12 +491,10 @@ void NewVertexFaces::geometry(const std::vector<uint32_t>& triangles, const int3
   }
 }
 
-void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t first, uint32_t count,
+void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, const NewVertexFaces& faces,
                       std::vector<VertexGeometry>* out) {
-  NewVertexFaces faces;
-  faces.build(triangles, first, count);
-  out->assign(count, VertexGeometry());
-  for (uint32_t i = 0; i < count; ++i) faces.geometry(triangles, positions, i, &(*out)[i]);
+  out->assign(faces.count, VertexGeometry());
+  for (uint32_t i = 0; i < faces.count; ++i) faces.geometry(triangles, positions, i, &(*out)[i]);
 }
 
 void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannels& ac, WedgeTable* t, uint32_t v,

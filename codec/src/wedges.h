@@ -119,8 +119,8 @@ struct NewVertexFaces {
   void geometry(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t i, VertexGeometry* g) const;
 };
 
-// The VertexGeometry normals of vertices first .. first + count - 1 of `triangles`.
-void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, uint32_t first, uint32_t count,
+// The VertexGeometry normals of the vertices of `faces` (built from `triangles`).
+void newVertexNormals(const std::vector<uint32_t>& triangles, const int32_t* positions, const NewVertexFaces& faces,
                       std::vector<VertexGeometry>* out);
 
 // The parents of a level's new vertices, numbered as the refinement numbers them (refinement.h:
@@ -131,14 +131,14 @@ void newVertexParents(const std::vector<uint32_t>& coarse, const std::vector<int
                       const std::vector<uint32_t>& centreFace, const std::vector<uint32_t>& owner,
                       std::vector<Parents>* out);
 
-// Fills the fine triangles of (*parents)[i], the parents of new vertex c = firstNew + i of a
-// level whose refined mesh is `triangles` with half-edge twins `twin` (spec 8.3,
-// FineTriangles): for each face around c in face order, rotated to (c, a, b), when a < c and
-// b < c and the face across a -> b has its third vertex d < c, the triangle (a, b, d), at
-// most Parents::kFineTriangles of them; each id replaced by its owner (an empty `owner`:
-// every vertex its own).
-void newVertexFineTriangles(const std::vector<uint32_t>& triangles, const std::vector<int32_t>& twin, uint32_t firstNew,
-                            const std::vector<uint32_t>& owner, std::vector<Parents>* parents);
+// Fills the fine triangles of (*parents)[i], the parents of new vertex c = faces.first + i
+// of a level whose refined mesh is `triangles` with half-edge twins `twin`, `faces` built
+// from it (spec 8.3, FineTriangles): for each face around c in face order, rotated to
+// (c, a, b), when a < c and b < c and the face across a -> b has its third vertex d < c, the
+// triangle (a, b, d), at most Parents::kFineTriangles of them; each id replaced by its owner
+// (an empty `owner`: every vertex its own).
+void newVertexFineTriangles(const std::vector<uint32_t>& triangles, const std::vector<int32_t>& twin,
+                            const NewVertexFaces& faces, const std::vector<uint32_t>& owner, std::vector<Parents>* parents);
 
 // Whether an attribute of the stream is predicted in the plane of a triangle (kGrid,
 // kWeights, exact float32): only then are the fine triangles of newVertexFineTriangles read.
