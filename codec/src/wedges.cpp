@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <climits>
+#include <utility>
 
 #include "bit_length.h"
 
@@ -13,7 +14,6 @@ constexpr int kMaxTuples = 8;       // parent wedge tuples kept as candidates
 constexpr int kMaxEnumerated = 64;  // combinations looked at (tuples, corner choices)
 
 enum Kind { kParents = 0, kSameVertex = 1, kPrevious = 2, kParametric = 3, kGeometric = 4, kFace = 5, kFine = 6, kKinds = 7 };
-constexpr int kMaxCandidates = kMaxTuples + 2 + Parents::kFineTriangles + 1 + 6 + kMaxTuples;
 constexpr int kParametricTuples = 2;  // the parents' first tuples extended to the vertex
 constexpr int kFraction = 16;         // fixed-point bits of the triangle parameters
 
@@ -173,29 +173,47 @@ const VertexCandidates::Fine& fineTriangle(const AttributeChannels& ac, const We
   return f;
 }
 
-// Candidates of attribute `a` of wedge j of vertex v (its wedges start at `start`): its
-// earlier wedges, the latest first; the parents' first tuples extended to the vertex, then
-// the fine triangles next to it extended to it (grid, weights and exact float attributes);
-// the summed face normal then each distinct face normal around it (3-vector octahedral
-// attributes); the parents' tuples; or, without parents, the previous wedge (or 0).
-int candidates(const VertexCandidates& vc, const AttributeLayout& a, uint32_t start, uint32_t j, Candidate* out) {
+// The candidates of attribute `a` of wedge j of vertex v (its wedges start at `start`), in
+// list order: its earlier wedges, the latest first; the parents' first tuples extended to the
+// vertex, then the fine triangles next to it extended to it (grid, weights and exact float
+// attributes); the summed face normal then each distinct face normal around it (3-vector
+// octahedral attributes); the parents' tuples; or, without parents, the previous wedge (or
+// 0). Kept as the lengths of those runs, one kind each; an entry is made when asked for
+// (candidateAt): a decoder needs only the one its index names.
+struct CandidateRuns {
+  static constexpr int kRuns = 7;
+  int length[kRuns];
+  int size = 0;
+};
+constexpr Kind kRunKind[CandidateRuns::kRuns] = {kSameVertex, kParametric, kFine, kGeometric, kFace, kParents, kPrevious};
+
+CandidateRuns candidateRuns(const VertexCandidates& vc, const AttributeLayout& a, uint32_t j) {
   const Parents& p = *vc.p;
-  int n = 0;
-  for (uint32_t k = j; k-- > 0 && n < kMaxTuples;) out[n++] = {kSameVertex, 1, {start + k, 0, 0}};
-  if (parametric(a)) {
-    for (int i = 0; i < vc.triangles; ++i) out[n++] = {kParametric, 3, {vc.triangle[i][0], vc.triangle[i][1], vc.triangle[i][2]}};
-    if (vc.geometry)
-      for (int i = 0; i < p.fineCount; ++i) out[n++] = {kFine, 3, {static_cast<uint32_t>(i), 0, 0}};
+  const bool planar = parametric(a), normal = geometric(a) && vc.geometry;
+  CandidateRuns r;
+  r.length[0] = static_cast<int>(std::min<uint32_t>(j, kMaxTuples));
+  r.length[1] = planar ? vc.triangles : 0;
+  r.length[2] = planar && vc.geometry ? p.fineCount : 0;
+  r.length[3] = normal ? 1 : 0;
+  r.length[4] = normal ? vc.faces : 0;
+  r.length[5] = vc.tupleCount;
+  r.length[6] = (p.count == 0 || p.base) && j == 0 ? 1 : 0;
+  for (int len : r.length) r.size += len;
+  return r;
+}
+
+// Entry i of run `run`.
+Candidate candidateAt(const VertexCandidates& vc, int run, int i, uint32_t start, uint32_t j) {
+  const uint32_t u = static_cast<uint32_t>(i);
+  switch (run) {
+    case 0: return {kSameVertex, 1, {start + j - 1 - u, 0, 0}};
+    case 1: return {kParametric, 3, {vc.triangle[i][0], vc.triangle[i][1], vc.triangle[i][2]}};
+    case 2: return {kFine, 3, {u, 0, 0}};
+    case 3: return {kGeometric, 0, {0, 0, 0}};
+    case 4: return {kFace, 0, {u, 0, 0}};
+    case 5: return {kParents, vc.p->count, {vc.tuples[i].w[0], vc.tuples[i].w[1], vc.tuples[i].w[2]}};
+    default: return start > 0 ? Candidate{kPrevious, 1, {start - 1, 0, 0}} : Candidate{kPrevious, 0, {0, 0, 0}};
   }
-  if (geometric(a) && vc.geometry) {
-    out[n++] = {kGeometric, 0, {0, 0, 0}};
-    for (int i = 0; i < vc.faces; ++i) out[n++] = {kFace, 0, {static_cast<uint32_t>(i), 0, 0}};
-  }
-  for (int i = 0; i < vc.tupleCount; ++i)
-    out[n++] = {kParents, p.count, {vc.tuples[i].w[0], vc.tuples[i].w[1], vc.tuples[i].w[2]}};
-  if ((p.count == 0 || p.base) && j == 0)
-    out[n++] = start > 0 ? Candidate{kPrevious, 1, {start - 1, 0, 0}} : Candidate{kPrevious, 0, {0, 0, 0}};
-  return n;
 }
 
 int32_t floorMean(int64_t sum, int n) { return static_cast<int32_t>(sum >= 0 ? sum / n : -((-sum + n - 1) / n)); }
@@ -249,23 +267,28 @@ bool decodeResidual(RangeDecoder& rc, SIntModel& m, int32_t* value) {
   return true;
 }
 
-// Truncated unary index among the `n` candidates of list `c`: "not this one" for each place
-// before it. The decision at a place has the model of its candidate's kind, one for the first
-// of the kind in the list and one for the others (since version 9; the list's make-up varies
-// from vertex to vertex, so a model per place mixed unlike decisions).
-int indexSlot(const Candidate* c, int i) { return 2 * c[i].kind + (i > 0 && c[i - 1].kind == c[i].kind ? 1 : 0); }
+// Truncated unary index among the candidates of `runs`: "not this one" for each place before
+// it. The decision at a place has the model of its candidate's kind, one for the first of the
+// kind in the list (the first of its run) and one for the others (since version 9; the list's
+// make-up varies from vertex to vertex, so a model per place mixed unlike decisions).
 static_assert(WedgeModels::kCandidateModels == 2 * kKinds, "two index models per candidate kind");
 template <class Coder>
-void codeIndex(Coder& rc, BitModel* models, int index, const Candidate* c, int n) {
-  for (int i = 0; i + 1 < n; ++i) {
-    rc.encode(models[indexSlot(c, i)], index > i);
-    if (index == i) return;
-  }
+void codeIndex(Coder& rc, BitModel* models, const CandidateRuns& runs, int index) {
+  int place = 0;
+  for (int run = 0; run < CandidateRuns::kRuns; ++run)
+    for (int i = 0; i < runs.length[run]; ++i, ++place) {
+      if (place + 1 >= runs.size) return;
+      rc.encode(models[2 * kRunKind[run] + (i > 0)], index > place);
+      if (index == place) return;
+    }
 }
-int decodeIndex(RangeDecoder& rc, BitModel* models, const Candidate* c, int n) {
-  int i = 0;
-  while (i + 1 < n && rc.decode(models[indexSlot(c, i)])) ++i;
-  return i;
+// Returns the run and the entry in it.
+std::pair<int, int> decodeIndex(RangeDecoder& rc, BitModel* models, const CandidateRuns& runs) {
+  int place = 0;
+  for (int run = 0; run < CandidateRuns::kRuns; ++run)
+    for (int i = 0; i < runs.length[run]; ++i, ++place)
+      if (place + 1 >= runs.size || !rc.decode(models[2 * kRunKind[run] + (i > 0)])) return {run, i};
+  return {CandidateRuns::kRuns - 1, 0};  // not reached: a list has at least one entry
 }
 
 int countContext(const WedgeTable& t, const Parents& p, uint32_t start) {
@@ -508,26 +531,29 @@ void encodeVertexWedges(RangeEncoder& rc, WedgeModels& m, const AttributeChannel
   for (uint32_t j = 0; j < n; ++j) {
     const int32_t* value = values + size_t{j} * ac.channels;
     for (size_t a = 0; a < ac.layouts.size(); ++a) {
-      Candidate cands[kMaxCandidates];
-      const int nc = candidates(vc, ac.layouts[a], start, j, cands);
+      const CandidateRuns runs = candidateRuns(vc, ac.layouts[a], j);
+      BitModel* indexModels = candidateModels(m, static_cast<int>(a), j);
       const int f = ac.first[a], k = ac.layouts[a].channels;
       int best = 0;
+      Candidate chosen{};
       uint64_t bestCost = UINT64_MAX;
       int32_t pred[4];
       // The candidate whose index and residuals cost least with the models as they are.
-      for (int c = 0; c < nc; ++c) {
-        FrozenCost cost;
-        codeIndex(cost, candidateModels(m, static_cast<int>(a), j), c, cands, nc);
-        if (cost.total >= bestCost) continue;  // its index alone costs more than the best
-        predict(ac, *t, vc, g, ac.layouts[a], cands[c], f, pred);
-        for (int i = 0; i < k && cost.total < bestCost; ++i)
-          residualModel(m, f + i, cands[c].kind).binarise(cost, wrapSub(value[f + i], pred[i]));
-        if (cost.total < bestCost) bestCost = cost.total, best = c;
-      }
-      codeIndex(rc, candidateModels(m, static_cast<int>(a), j), best, cands, nc);
-      predict(ac, *t, vc, g, ac.layouts[a], cands[best], f, pred);
+      for (int run = 0, c = 0; run < CandidateRuns::kRuns; ++run)
+        for (int e = 0; e < runs.length[run]; ++e, ++c) {
+          FrozenCost cost;
+          codeIndex(cost, indexModels, runs, c);
+          if (cost.total >= bestCost) continue;  // its index alone costs more than the best
+          const Candidate cand = candidateAt(vc, run, e, start, j);
+          predict(ac, *t, vc, g, ac.layouts[a], cand, f, pred);
+          for (int i = 0; i < k && cost.total < bestCost; ++i)
+            residualModel(m, f + i, cand.kind).binarise(cost, wrapSub(value[f + i], pred[i]));
+          if (cost.total < bestCost) bestCost = cost.total, best = c, chosen = cand;
+        }
+      codeIndex(rc, indexModels, runs, best);
+      predict(ac, *t, vc, g, ac.layouts[a], chosen, f, pred);
       for (int i = 0; i < k; ++i)
-        residualModel(m, f + i, cands[best].kind).encode(rc, wrapSub(value[f + i], pred[i]));
+        residualModel(m, f + i, chosen.kind).encode(rc, wrapSub(value[f + i], pred[i]));
     }
     t->values.insert(t->values.end(), value, value + ac.channels);
     t->owner.push_back(v);
@@ -552,15 +578,15 @@ bool decodeVertexWedges(RangeDecoder& rc, WedgeModels& m, const AttributeChannel
     const size_t at = t->values.size();
     t->values.resize(at + ac.channels);
     for (size_t a = 0; a < ac.layouts.size(); ++a) {
-      Candidate cands[kMaxCandidates];
-      const int nc = candidates(vc, ac.layouts[a], start, j, cands);
+      const CandidateRuns runs = candidateRuns(vc, ac.layouts[a], j);
       const int f = ac.first[a], k = ac.layouts[a].channels;
-      const int c = decodeIndex(rc, candidateModels(m, static_cast<int>(a), j), cands, nc);
+      const std::pair<int, int> pick = decodeIndex(rc, candidateModels(m, static_cast<int>(a), j), runs);
+      const Candidate chosen = candidateAt(vc, pick.first, pick.second, start, j);
       int32_t pred[4];
-      predict(ac, *t, vc, g, ac.layouts[a], cands[c], f, pred);
+      predict(ac, *t, vc, g, ac.layouts[a], chosen, f, pred);
       for (int i = 0; i < k; ++i) {
         int32_t r;
-        if (!decodeResidual(rc, residualModel(m, f + i, cands[c].kind), &r)) return false;
+        if (!decodeResidual(rc, residualModel(m, f + i, chosen.kind), &r)) return false;
         const int32_t x = wrapAdd(pred[i], r);
         if (!channelInRange(ac.layouts[a], i, x)) return false;
         t->values[at + f + i] = x;
