@@ -507,7 +507,9 @@ void NewVertexFaces::geometry(const std::vector<uint32_t>& triangles, const int3
     }
     const int64_t n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
     if (n[0] == 0 && n[1] == 0 && n[2] == 0) continue;
-    for (int ax = 0; ax < 3; ++ax) g->normal[ax] += n[ax];
+    // Wrapping: a hostile stream may fan a million faces of 2^49 each around one vertex.
+    for (int ax = 0; ax < 3; ++ax)
+      g->normal[ax] = static_cast<int64_t>(static_cast<uint64_t>(g->normal[ax]) + static_cast<uint64_t>(n[ax]));
     bool known = false;
     for (int f = 0; f < g->faces && !known; ++f) known = parallel(g->face[f], n);
     if (!known && g->faces < VertexGeometry::kFaces) std::copy(n, n + 3, g->face[g->faces++]);
