@@ -351,8 +351,9 @@ void writeLevels(std::vector<PyramidLevel>& levels, const std::vector<uint32_t>&
       w->failedLevel = i;
       return;
     }
+    // Only attributes read the parents (a mesh without them keeps none: 80 bytes a vertex).
     std::vector<Parents> parents;
-    newVertexParents(current, refined.splitEdge, refined.centreFace, {}, &parents);
+    if (channels.channels > 0) newVertexParents(current, refined.splitEdge, refined.centreFace, {}, &parents);
     const bool fine = wantsFineTriangles(channels);
     NewVertexFaces faces;
     if (normals || fine) faces.build(refined.triangles, coarseVertices, static_cast<uint32_t>(parents.size()));
@@ -718,7 +719,7 @@ Status encode(const Mesh& mesh, const EncodeOptions& options, std::vector<uint8_
       for (size_t i = 0; next < written.entries[k].vertices; ++next, ++i) {
         Parents p;
         VertexGeometry g;
-        if (k > 0) {
+        if (k > 0 && C > 0) {
           p = written.parents[k - 1][i];
           for (int j = 0; j < p.count; ++j) p.id[j] = owner[p.id[j]];
           p.opposite = owner[p.opposite];
