@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <initializer_list>
 #include <random>
 #include <vector>
 
@@ -52,59 +53,72 @@ std::vector<int32_t> gridPositions(const wavemesh::Mesh& mesh, int32_t offset) {
   return positions;
 }
 
+// Calls visit(mesh, coarse, refined, searched) for `rounds` random refinements of each mesh at
+// each chance of `percents` (symbols from `rng`) whose fine mesh is manifold: random flips can
+// make a non-manifold one (a flipped edge that already exists), which the encoder never writes.
+// `searched` is the fine mesh's adjacency found by a search.
+template <class Visit>
+void forEachManifoldRefinement(const std::vector<wavemesh::Mesh>& meshes, std::initializer_list<unsigned> percents,
+                               int rounds, std::mt19937* rng, Visit visit) {
+  for (const wavemesh::Mesh& mesh : meshes) {
+    const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
+    wavemesh::Topology coarse;
+    ASSERT_TRUE(coarse.build(mesh.indices, vertices));
+    const std::vector<int32_t> positions = gridPositions(mesh, 0);
+    for (unsigned percent : percents) {
+      for (int round = 0; round < rounds; ++round) {
+        wavemesh::RefinementModels models;
+        RandomSymbols symbols{rng, percent};
+        wavemesh::RefinedLevel refined;
+        ASSERT_TRUE(refine(mesh.indices, coarse, vertices, positions, 14, models, symbols, &refined));
+        const uint32_t fineVertices = vertices + static_cast<uint32_t>(refined.splitEdge.size() + refined.centreFace.size());
+        wavemesh::Topology searched;
+        if (!searched.build(refined.triangles, fineVertices)) continue;
+        visit(mesh, coarse, refined, searched);
+      }
+    }
+  }
+}
+
 TEST(RefinementAdjacency, EqualsTheSearchedAdjacency) {
   const std::vector<wavemesh::Mesh> meshes = {wavemesh_test::randomIrregular(800, 3), wavemesh_test::torusWithHole(16, 10, 3, 2),
                                               wavemesh_test::openGrid(12, 9), wavemesh_test::loopSubdividedIcosahedron(2)};
   std::mt19937 rng(20261212);
   int compared = 0;
   size_t rings = 0;
-  for (const wavemesh::Mesh& mesh : meshes) {
+  forEachManifoldRefinement(meshes, {10u, 40u, 80u}, 5, &rng, [&](const wavemesh::Mesh& mesh, const wavemesh::Topology& coarse,
+                                                                  const wavemesh::RefinedLevel& refined,
+                                                                  const wavemesh::Topology& searched) {
     const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
-    wavemesh::Topology coarse;
-    ASSERT_TRUE(coarse.build(mesh.indices, vertices));
-    const std::vector<int32_t> positions = gridPositions(mesh, 0);
-    for (unsigned percent : {10u, 40u, 80u}) {
-      for (int round = 0; round < 5; ++round) {
-        wavemesh::RefinementModels models;
-        RandomSymbols symbols{&rng, percent};
-        wavemesh::RefinedLevel refined;
-        ASSERT_TRUE(refine(mesh.indices, coarse, vertices, positions, 14, models, symbols, &refined));
-        const uint32_t fineVertices = vertices + static_cast<uint32_t>(refined.splitEdge.size() + refined.centreFace.size());
-        wavemesh::Topology searched;
-        // Random flips can make a non-manifold mesh (a flipped edge that already exists);
-        // the encoder never writes those, so only manifold results are compared.
-        if (!searched.build(refined.triangles, fineVertices)) continue;
-        ++compared;
-        ASSERT_EQ(refined.topology.twin, searched.twin);
-        ASSERT_EQ(refined.topology.valence, searched.valence);
-        ASSERT_EQ(refined.topology.vertexEdge, searched.vertexEdge);
-        // The rings of the edge vertices (their half-edges' other ends and a boundary far
-        // end) must be exactly the vertices they share an undirected fine edge with, each
-        // once, none left out by the bound of six.
-        std::vector<std::vector<uint32_t>> expected(refined.splitEdge.size());
-        for (size_t f = 0; f < refined.triangles.size(); f += 3)
-          for (int i = 0; i < 3; ++i) {
-            const uint32_t a = refined.triangles[f + i], b = refined.triangles[f + (i + 1) % 3];
-            for (uint32_t u : {a, b}) {
-              const uint32_t v = u == a ? b : a;
-              if (u < vertices || u - vertices >= expected.size()) continue;
-              std::vector<uint32_t>& e = expected[u - vertices];
-              if (std::find(e.begin(), e.end(), v) == e.end()) e.push_back(v);
-            }
-          }
-        wavemesh::FineRings fine;
-        fine.build(mesh.indices, coarse, refined, vertices);
-        ASSERT_EQ(fine.edgeVertices(), expected.size());
-        for (size_t j = 0; j < expected.size(); ++j) {
-          std::vector<uint32_t> ring(fine.neighbours(j), fine.neighbours(j) + fine.count(j));
-          std::sort(ring.begin(), ring.end());
-          std::sort(expected[j].begin(), expected[j].end());
-          ASSERT_EQ(ring, expected[j]) << "edge vertex " << j;
-          ++rings;
+    ++compared;
+    ASSERT_EQ(refined.topology.twin, searched.twin);
+    ASSERT_EQ(refined.topology.valence, searched.valence);
+    ASSERT_EQ(refined.topology.vertexEdge, searched.vertexEdge);
+    // The rings of the edge vertices (their half-edges' other ends and a boundary far
+    // end) must be exactly the vertices they share an undirected fine edge with, each
+    // once, none left out by the bound of six.
+    std::vector<std::vector<uint32_t>> expected(refined.splitEdge.size());
+    for (size_t f = 0; f < refined.triangles.size(); f += 3)
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t a = refined.triangles[f + i], b = refined.triangles[f + (i + 1) % 3];
+        for (uint32_t u : {a, b}) {
+          const uint32_t v = u == a ? b : a;
+          if (u < vertices || u - vertices >= expected.size()) continue;
+          std::vector<uint32_t>& e = expected[u - vertices];
+          if (std::find(e.begin(), e.end(), v) == e.end()) e.push_back(v);
         }
       }
+    wavemesh::FineRings fine;
+    fine.build(mesh.indices, coarse, refined, vertices);
+    ASSERT_EQ(fine.edgeVertices(), expected.size());
+    for (size_t j = 0; j < expected.size(); ++j) {
+      std::vector<uint32_t> ring(fine.neighbours(j), fine.neighbours(j) + fine.count(j));
+      std::sort(ring.begin(), ring.end());
+      std::sort(expected[j].begin(), expected[j].end());
+      ASSERT_EQ(ring, expected[j]) << "edge vertex " << j;
+      ++rings;
     }
-  }
+  });
   EXPECT_GT(compared, 30);  // most random refinements are manifold
   EXPECT_GT(rings, 1000);
 }
@@ -118,51 +132,39 @@ TEST(RefinementAdjacency, FineTrianglesAreTheSearchedNeighbours) {
                                               wavemesh_test::openGrid(10, 8)};
   std::mt19937 rng(20261224);
   size_t triangles = 0, capped = 0;
-  for (const wavemesh::Mesh& mesh : meshes) {
+  forEachManifoldRefinement(meshes, {20u, 60u}, 4, &rng, [&](const wavemesh::Mesh& mesh, const wavemesh::Topology&,
+                                                             const wavemesh::RefinedLevel& refined, const wavemesh::Topology&) {
     const uint32_t vertices = static_cast<uint32_t>(mesh.vertexCount());
-    wavemesh::Topology coarse;
-    ASSERT_TRUE(coarse.build(mesh.indices, vertices));
-    const std::vector<int32_t> positions = gridPositions(mesh, 0);
-    for (unsigned percent : {20u, 60u}) {
-      for (int round = 0; round < 4; ++round) {
-        wavemesh::RefinementModels models;
-        RandomSymbols symbols{&rng, percent};
-        wavemesh::RefinedLevel refined;
-        ASSERT_TRUE(refine(mesh.indices, coarse, vertices, positions, 14, models, symbols, &refined));
-        const std::vector<uint32_t>& t = refined.triangles;
-        const uint32_t added = static_cast<uint32_t>(refined.splitEdge.size() + refined.centreFace.size());
-        wavemesh::Topology searched;
-        if (!searched.build(t, vertices + added)) continue;  // as above: manifold results only
-        std::vector<uint32_t> owner(vertices + added);
-        for (uint32_t v = 0; v < owner.size(); ++v) owner[v] = v % 7 == 3 ? v / 2 : v;
-        std::vector<wavemesh::Parents> parents(added);
-        wavemesh::NewVertexFaces faces;
-        faces.build(t, vertices, added);
-        wavemesh::newVertexFineTriangles(t, refined.topology.twin, faces, owner, &parents);
-        for (uint32_t i = 0; i < added; ++i) {
-          const uint32_t c = vertices + i;
-          std::vector<std::array<uint32_t, 3>> expected;
-          for (size_t f = 0; f < t.size(); f += 3)
-            for (size_t r = 0; r < 3; ++r) {
-              if (t[f + r] != c) continue;
-              const uint32_t a = t[f + (r + 1) % 3], b = t[f + (r + 2) % 3];
-              if (a >= c || b >= c) continue;
-              for (size_t g = 0; g < t.size(); g += 3)
-                for (size_t q = 0; q < 3; ++q)
-                  if (t[g + q] == b && t[g + (q + 1) % 3] == a && t[g + (q + 2) % 3] < c)
-                    expected.push_back({owner[a], owner[b], owner[t[g + (q + 2) % 3]]});
-            }
-          if (expected.size() > 4) expected.resize(4), ++capped;
-          ASSERT_EQ(parents[i].fineCount, static_cast<int>(expected.size())) << "vertex " << c;
-          for (size_t k = 0; k < expected.size(); ++k) {
-            const std::array<uint32_t, 3> got = {parents[i].fine[k][0], parents[i].fine[k][1], parents[i].fine[k][2]};
-            ASSERT_EQ(got, expected[k]) << "vertex " << c << ", fine triangle " << k;
-          }
-          triangles += expected.size();
+    const std::vector<uint32_t>& t = refined.triangles;
+    const uint32_t added = static_cast<uint32_t>(refined.splitEdge.size() + refined.centreFace.size());
+    std::vector<uint32_t> owner(vertices + added);
+    for (uint32_t v = 0; v < owner.size(); ++v) owner[v] = v % 7 == 3 ? v / 2 : v;
+    std::vector<wavemesh::Parents> parents(added);
+    wavemesh::NewVertexFaces faces;
+    faces.build(t, vertices, added);
+    wavemesh::newVertexFineTriangles(t, refined.topology.twin, faces, owner, &parents);
+    for (uint32_t i = 0; i < added; ++i) {
+      const uint32_t c = vertices + i;
+      std::vector<std::array<uint32_t, 3>> expected;
+      for (size_t f = 0; f < t.size(); f += 3)
+        for (size_t r = 0; r < 3; ++r) {
+          if (t[f + r] != c) continue;
+          const uint32_t a = t[f + (r + 1) % 3], b = t[f + (r + 2) % 3];
+          if (a >= c || b >= c) continue;
+          for (size_t g = 0; g < t.size(); g += 3)
+            for (size_t q = 0; q < 3; ++q)
+              if (t[g + q] == b && t[g + (q + 1) % 3] == a && t[g + (q + 2) % 3] < c)
+                expected.push_back({owner[a], owner[b], owner[t[g + (q + 2) % 3]]});
         }
+      if (expected.size() > 4) expected.resize(4), ++capped;
+      ASSERT_EQ(parents[i].fineCount, static_cast<int>(expected.size())) << "vertex " << c;
+      for (size_t k = 0; k < expected.size(); ++k) {
+        const std::array<uint32_t, 3> got = {parents[i].fine[k][0], parents[i].fine[k][1], parents[i].fine[k][2]};
+        ASSERT_EQ(got, expected[k]) << "vertex " << c << ", fine triangle " << k;
       }
+      triangles += expected.size();
     }
-  }
+  });
   EXPECT_GT(triangles, 1000u);
   EXPECT_GT(capped, 0u);  // the bound of four is reached
 }

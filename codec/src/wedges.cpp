@@ -155,18 +155,11 @@ const VertexCandidates::Fine& fineTriangle(const AttributeChannels& ac, const We
   VertexCandidates::Fine& f = vc.fine[i];
   if (f.ready) return f;
   const uint32_t* v = vc.p->fine[i];
-  // parentTuples(v[0], v[1])[0] without the list: the first pair of least distance in the
-  // same enumeration order (v[1]'s wedge the fastest digit, at most kMaxEnumerated pairs).
-  f.w[0] = t.first[v[0]], f.w[1] = t.first[v[1]];
-  if (t.count[v[0]] > 1 || t.count[v[1]] > 1) {
-    uint64_t bestDistance = UINT64_MAX;
-    int tried = 0;
-    for (uint32_t x = 0; x < t.count[v[0]] && tried < kMaxEnumerated; ++x)
-      for (uint32_t y = 0; y < t.count[v[1]] && tried < kMaxEnumerated; ++y, ++tried) {
-        const uint64_t d = wedgeDistance(ac, t.value(t.first[v[0]] + x), t.value(t.first[v[1]] + y));
-        if (d < bestDistance) bestDistance = d, f.w[0] = t.first[v[0]] + x, f.w[1] = t.first[v[1]] + y;
-      }
-  }
+  Parents pair;
+  pair.id[0] = v[0], pair.id[1] = v[1], pair.count = 2;
+  Tuple tuples[kMaxTuples];
+  parentTuples(ac, t, pair, tuples);
+  f.w[0] = tuples[0].w[0], f.w[1] = tuples[0].w[1];
   f.w[2] = closestWedge(ac, t, v[2], f.w);
   if (!triangleParameters(g.positions, v[0], v[1], v[2], g.vertex, &f.s, &f.t)) f.s = f.t = 0;
   f.ready = true;
